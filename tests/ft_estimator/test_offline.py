@@ -136,7 +136,9 @@ def test_bag_in_csv_out(tmp_path, run):
     est = TorqueEstimator(model, EstimatorConfig(mode="dynamic"))
     expected = [est.output(est.update(round((s.time - samples[0].time) * 1e9) * 1e-9, s.position, s.wrench))
                 for s in kept]
-    assert np.allclose(data[:, 1:], expected, rtol=1e-12, atol=1e-12)
+    # the batch path's contract (ft_estimator.batch): the per-sample estimate within 1e-9 relative; its
+    # vectorised sums round differently by CPU (1e-11 relative on an AVX-512 machine)
+    assert np.allclose(data[:, 1:], expected, rtol=1e-9, atol=1e-9)
     # a topic that is not in the bag
     code = main(["--urdf", "puma550", "--input", str(bag), "--output", str(out), "--wrench-topic", "/ft"])
     assert code == 1
