@@ -21,7 +21,8 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from basesense.experiment import RunPlan, graph_for, load_params, merge, write_params
+from basesense.experiment import graph_for
+from experiments.plan import RunPlan, load_params, merge, write_params
 from basesense.launch import LaunchedGraph
 from basesense.ros_env import RosSession, reserve_domain_id, ros_child_env
 

@@ -5,7 +5,7 @@ description: 'thesis Fig 2.13: PUMA joints 2-3 draw a 2 mm radius circle at 1 mm
   loop'
 robot: puma550
 joints: [joint_2, joint_3]
-command: python -m joint_controllers.tuning --experiment puma-circle
+command: python -m experiments.tuning --experiment puma-circle
 used_by: [puma-circle]
 sim_overrides:
   initial_positions: [-3.1416, 0.0, 0.0, 0.0, 0.0]

@@ -1,8 +1,8 @@
 # Tuned gains for the joint_controller node: thesis Fig 2.13: PUMA joints 2-3 draw a 2 mm radius circle at 1 mm/s with tool0 (start on the circle, elbow at 90 deg); PID vs PD + base-sensor torque loop.
-# Reproduce: python -m joint_controllers.tuning --experiment puma-circle
+# Reproduce: python -m experiments.tuning --experiment puma-circle
 # Used by: basesense experiment puma-circle.
 # arm_sim: config/puma550.yaml with {'initial_positions': [-3.1416, 0.0, 0.0, 0.0, 0.0]} -- run the sim with the same.
-# Procedure (joint_controllers.tuning): shared outer loop Kp = J_eff w^2, Kd = 2 zeta J_eff w,
+# Procedure (experiments.tuning): shared outer loop Kp = J_eff w^2, Kd = 2 zeta J_eff w,
 # zeta = 0.7, w = largest frequency with phase margin >= 30 deg and gain margin >= 2 on the
 # frictionless discrete model (T = 8 ms, delay 1 period(s)) at the start
 # configuration; joint_2: J_eff = 6.794 kg m^2, w = 25.56 rad/s, PM 30.0 deg, GM 2.31.

@@ -4,7 +4,7 @@ description: 'thesis Table 2.1: PUMA joint 1, 0.10 deg triangular wave at 0.08 d
   PD, PID, PD + base-sensor torque loop'
 robot: puma550
 joints: [joint_1]
-command: python -m joint_controllers.tuning --experiment table2_1
+command: python -m experiments.tuning --experiment table2_1
 used_by: [puma-fine-triangle]
 sim_overrides: {}
 control_period: 0.008

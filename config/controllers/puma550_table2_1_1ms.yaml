@@ -1,8 +1,8 @@
 # Tuned gains for the joint_controller node: thesis Table 2.1: PUMA joint 1, 0.10 deg triangular wave at 0.08 deg/s; PD, PID, PD + base-sensor torque loop.
-# Reproduce: python -m joint_controllers.tuning --experiment table2_1 --period 0.001 --design-period 0.008 --out config/controllers/puma550_table2_1_1ms.yaml
+# Reproduce: python -m experiments.tuning --experiment table2_1 --period 0.001 --design-period 0.008 --out config/controllers/puma550_table2_1_1ms.yaml
 # Used by: basesense experiment puma-fine-triangle.
 # arm_sim: config/puma550.yaml with {'control_period': 0.001} -- run the sim with the same.
-# Procedure (joint_controllers.tuning): shared outer loop Kp = J_eff w^2, Kd = 2 zeta J_eff w,
+# Procedure (experiments.tuning): shared outer loop Kp = J_eff w^2, Kd = 2 zeta J_eff w,
 # zeta = 0.7, w = largest frequency with phase margin >= 30 deg and gain margin >= 2 on the
 # frictionless discrete model (T = 8 ms, delay 1 period(s)) at the start
 # configuration; joint_1: J_eff = 5.348 kg m^2, w = 25.56 rad/s, PM 30.0 deg, GM 2.31.

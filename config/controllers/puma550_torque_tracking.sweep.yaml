@@ -5,7 +5,7 @@ description: 'thesis Fig 2.8: PUMA joint 1 tracks a 5 N·m triangular torque wav
   alone vs the base-sensor torque loop'
 robot: puma550
 joints: [joint_1]
-command: python -m joint_controllers.tuning --experiment puma-torque-tracking
+command: python -m experiments.tuning --experiment puma-torque-tracking
 used_by: [puma-torque-tracking]
 sim_overrides:
   initial_positions: [-4.0, 0.0, -1.5708, 0.0, 0.0]

@@ -1,8 +1,8 @@
 # Tuned gains for the joint_controller node: thesis Fig 2.8: PUMA joint 1 tracks a 5 N·m triangular torque wave at 0.25 Hz (below the 6.8 N·m static friction), the arm otherwise free; feed-forward alone vs the base-sensor torque loop.
-# Reproduce: python -m joint_controllers.tuning --experiment puma-torque-tracking
+# Reproduce: python -m experiments.tuning --experiment puma-torque-tracking
 # Used by: basesense experiment puma-torque-tracking.
 # arm_sim: config/puma550.yaml with {'initial_positions': [-4.0, 0.0, -1.5708, 0.0, 0.0]} -- run the sim with the same.
-# Procedure (joint_controllers.tuning): shared outer loop Kp = J_eff w^2, Kd = 2 zeta J_eff w,
+# Procedure (experiments.tuning): shared outer loop Kp = J_eff w^2, Kd = 2 zeta J_eff w,
 # zeta = 0.7, w = largest frequency with phase margin >= 30 deg and gain margin >= 2 on the
 # frictionless discrete model (T = 8 ms, delay 1 period(s)) at the start
 # configuration; joint_1: J_eff = 5.348 kg m^2, w = 25.56 rad/s, PM 30.0 deg, GM 2.31.

@@ -5,10 +5,10 @@ description: 'thesis Table 2.5: Titan II joints 2-3 draw a 15 mm radius circle a
   torque loop (and torque_pd: PD + base-sensor torque loop)'
 robot: titan2
 joints: [joint_2, joint_3]
-command: python -m joint_controllers.tuning --experiment titan-circle --candidates
-  pi,torque --out /tmp/t5/titan2_circle.pi_torque.yaml; python -m joint_controllers.tuning
+command: python -m experiments.tuning --experiment titan-circle --candidates
+  pi,torque --out /tmp/t5/titan2_circle.pi_torque.yaml; python -m experiments.tuning
   --experiment titan-circle --candidates torque_pd --out /tmp/t5/titan2_circle.torque_pd.yaml;
-  then python -m joint_controllers.tuning --merge /tmp/t5/titan2_circle.pi_torque.sweep.yaml
+  then python -m experiments.tuning --merge /tmp/t5/titan2_circle.pi_torque.sweep.yaml
   /tmp/t5/titan2_circle.torque_pd.sweep.yaml
 used_by: [titan-circle]
 sim_overrides:

@@ -1,8 +1,8 @@
 # Tuned gains for the joint_controller node: thesis Table 2.5: Titan II joints 2-3 draw a 15 mm radius circle at 0.166 rev/min with tool0 (start on the circle, elbow at 90 deg); PI vs P + base-sensor torque loop (and torque_pd: PD + base-sensor torque loop).
-# Reproduce: python -m joint_controllers.tuning --experiment titan-circle --candidates pi,torque --out /tmp/t5/titan2_circle.pi_torque.yaml; python -m joint_controllers.tuning --experiment titan-circle --candidates torque_pd --out /tmp/t5/titan2_circle.torque_pd.yaml; then python -m joint_controllers.tuning --merge /tmp/t5/titan2_circle.pi_torque.sweep.yaml /tmp/t5/titan2_circle.torque_pd.sweep.yaml
+# Reproduce: python -m experiments.tuning --experiment titan-circle --candidates pi,torque --out /tmp/t5/titan2_circle.pi_torque.yaml; python -m experiments.tuning --experiment titan-circle --candidates torque_pd --out /tmp/t5/titan2_circle.torque_pd.yaml; then python -m experiments.tuning --merge /tmp/t5/titan2_circle.pi_torque.sweep.yaml /tmp/t5/titan2_circle.torque_pd.sweep.yaml
 # Used by: basesense experiment titan-circle.
 # arm_sim: config/titan2.yaml with {'initial_positions': [0.0, -0.3, 0.0, 0.0, 0.0, 0.0]} -- run the sim with the same.
-# Procedure (joint_controllers.tuning): shared outer loop Kp = J_eff w^2, Kd = 2 zeta J_eff w,
+# Procedure (experiments.tuning): shared outer loop Kp = J_eff w^2, Kd = 2 zeta J_eff w,
 # zeta = 0.7, w = largest frequency with phase margin >= 30 deg and gain margin >= 2 on the
 # frictionless discrete model (T = 7 ms, delay 1 period(s)) at the start
 # configuration; joint_2: J_eff = 29.67 kg m^2, w = 8.877 rad/s, PM 30.0 deg, GM 3.75.

@@ -4,7 +4,7 @@ description: 'thesis Table 2.3: Titan II joint 3, 1.5 deg triangular wave at 0.1
   PI, P + base-sensor torque loop (and torque_pd: PD + base-sensor torque loop)'
 robot: titan2
 joints: [joint_3]
-command: python -m joint_controllers.tuning --experiment table2_3
+command: python -m experiments.tuning --experiment table2_3
 used_by: [titan-triangle-1.5, titan-triangle-0.5, titan-payload]
 sim_overrides: {}
 control_period: 0.007

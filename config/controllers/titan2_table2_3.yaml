@@ -1,7 +1,7 @@
 # Tuned gains for the joint_controller node: thesis Table 2.3: Titan II joint 3, 1.5 deg triangular wave at 0.1 Hz; PI, P + base-sensor torque loop (and torque_pd: PD + base-sensor torque loop).
-# Reproduce: python -m joint_controllers.tuning --experiment table2_3
+# Reproduce: python -m experiments.tuning --experiment table2_3
 # Used by: basesense experiment titan-triangle-1.5, titan-triangle-0.5, titan-payload.
-# Procedure (joint_controllers.tuning): shared outer loop Kp = J_eff w^2, Kd = 2 zeta J_eff w,
+# Procedure (experiments.tuning): shared outer loop Kp = J_eff w^2, Kd = 2 zeta J_eff w,
 # zeta = 0.7, w = largest frequency with phase margin >= 30 deg and gain margin >= 2 on the
 # frictionless discrete model (T = 7 ms, delay 1 period(s)) at the start
 # configuration; joint_3: J_eff = 18.93 kg m^2, w = 8.877 rad/s, PM 30.0 deg, GM 3.75.

@@ -3,9 +3,11 @@
 <package format="3">
   <name>arm_description</name>
   <version>0.1.0</version>
-  <description>URDFs of puma550 and titan2 on a base F/T sensor, and the one Pinocchio model wrapper (kinematics, Jacobians, dynamics)</description>
+  <description>URDFs of the arms on their base F/T sensor and the one Pinocchio model of an arm</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>python3-numpy</exec_depend>
+  <!-- from PyPI, no rosdep key: pin (requirements.txt pins them) -->
   <test_depend>python3-pytest</test_depend>
   <export>
     <build_type>ament_python</build_type>

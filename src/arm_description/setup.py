@@ -1,4 +1,4 @@
-"""ament_python package arm_description (built by colcon; executables go to lib/arm_description)."""
+"""ament_python package arm_description (built by colcon; executables go to lib/arm_description). Dependencies: package.xml."""
 from glob import glob
 
 from setuptools import find_packages, setup
@@ -14,7 +14,7 @@ setup(
         ("share/" + PACKAGE, ["package.xml"]),
         ("share/" + PACKAGE + "/urdf", glob("urdf/*.urdf")),
     ],
-    install_requires=["setuptools"],
+    install_requires=['setuptools', 'numpy', 'pin'],
     zip_safe=True,
     license="Apache-2.0",
     entry_points={"console_scripts": []},

@@ -3,7 +3,7 @@
 <package format="3">
   <name>arm_sim</name>
   <version>0.1.0</version>
-  <description>PyBullet simulator of an arm standing on a base force/torque sensor</description>
+  <description>PyBullet arm on a base F/T sensor, with friction, sensor and actuator models: the stand-in for a real arm (rig)</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>arm_description</exec_depend>
@@ -15,6 +15,9 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <!-- from PyPI, no rosdep key: pybullet (requirements.txt pins them) -->
   <test_depend>python3-pytest</test_depend>
   <export>
     <build_type>ament_python</build_type>

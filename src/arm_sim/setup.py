@@ -1,4 +1,4 @@
-"""ament_python package arm_sim (built by colcon; executables go to lib/arm_sim)."""
+"""ament_python package arm_sim (built by colcon; executables go to lib/arm_sim). Dependencies: package.xml."""
 from setuptools import find_packages, setup
 
 PACKAGE = "arm_sim"
@@ -11,7 +11,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=["setuptools"],
+    install_requires=['setuptools', 'numpy', 'pybullet', 'PyYAML'],
     zip_safe=True,
     license="Apache-2.0",
     entry_points={"console_scripts": ["arm_sim = arm_sim.node:main"]},

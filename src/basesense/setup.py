@@ -1,4 +1,4 @@
-"""ament_python package basesense (built by colcon; executables go to lib/basesense)."""
+"""ament_python package basesense (built by colcon; executables go to lib/basesense). Dependencies: package.xml."""
 from setuptools import find_packages, setup
 
 PACKAGE = "basesense"
@@ -11,7 +11,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=["setuptools"],
+    install_requires=['setuptools', 'PyYAML', 'rosbags', 'mcap'],
     zip_safe=True,
     license="Apache-2.0",
     entry_points={"console_scripts": ["basesense = basesense.cli:main"]},

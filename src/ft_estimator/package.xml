@@ -3,7 +3,7 @@
 <package format="3">
   <name>ft_estimator</name>
   <version>0.1.0</version>
-  <description>Joint torques from the base wrench (Iagnemma 1997, eqs 2.7-2.11)</description>
+  <description>Joint torques from a six-axis F/T sensor under the arm's base (Iagnemma 1997, ch. 2.2)</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>arm_description</exec_depend>
@@ -13,6 +13,8 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <export>
     <build_type>ament_python</build_type>

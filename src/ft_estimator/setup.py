@@ -1,4 +1,4 @@
-"""ament_python package ft_estimator (built by colcon; executables go to lib/ft_estimator)."""
+"""ament_python package ft_estimator (built by colcon; executables go to lib/ft_estimator). Dependencies: package.xml."""
 from setuptools import find_packages, setup
 
 PACKAGE = "ft_estimator"
@@ -11,7 +11,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=["setuptools"],
+    install_requires=['setuptools', 'numpy', 'PyYAML'],
     zip_safe=True,
     license="Apache-2.0",
     entry_points={"console_scripts": ["ft_estimator = ft_estimator.node:main"]},

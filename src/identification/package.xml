@@ -3,7 +3,7 @@
 <package format="3">
   <name>identification</name>
   <version>0.1.0</version>
-  <description>Mass and inertial parameter identification and F/T sensor calibration from the base sensor</description>
+  <description>Mass and inertial parameter identification from the base sensor (ch. 4) and F/T sensor calibration (App. B)</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>arm_description</exec_depend>
@@ -11,6 +11,13 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <!-- from PyPI, no rosdep key: rosbags (requirements.txt pins them) -->
   <test_depend>python3-pytest</test_depend>
   <export>
     <build_type>ament_python</build_type>

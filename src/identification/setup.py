@@ -1,4 +1,4 @@
-"""ament_python package identification (built by colcon; executables go to lib/identification)."""
+"""ament_python package identification (built by colcon; executables go to lib/identification). Dependencies: package.xml."""
 from setuptools import find_packages, setup
 
 PACKAGE = "identification"
@@ -11,7 +11,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=["setuptools"],
+    install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'rosbags', 'matplotlib'],
     zip_safe=True,
     license="Apache-2.0",
     entry_points={"console_scripts": ["identification = identification.node:main"]},

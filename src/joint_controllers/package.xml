@@ -3,7 +3,7 @@
 <package format="3">
   <name>joint_controllers</name>
   <version>0.1.0</version>
-  <description>Position and force controllers with base-sensor torque feedback</description>
+  <description>Position control with base-sensor torque feedback: PD/PID/PI baselines and the torque loop (ch. 2.3, 2.5)</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>arm_description</exec_depend>
@@ -11,6 +11,9 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <export>
     <build_type>ament_python</build_type>

@@ -1,4 +1,4 @@
-"""ament_python package joint_controllers (built by colcon; executables go to lib/joint_controllers)."""
+"""ament_python package joint_controllers (built by colcon; executables go to lib/joint_controllers). Dependencies: package.xml."""
 from setuptools import find_packages, setup
 
 PACKAGE = "joint_controllers"
@@ -11,9 +11,8 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=["setuptools"],
+    install_requires=['setuptools', 'numpy', 'PyYAML'],
     zip_safe=True,
     license="Apache-2.0",
-    entry_points={"console_scripts": ["joint_controller = joint_controllers.node:main",
-                                      "force_controller = joint_controllers.force_node:main"]},
+    entry_points={"console_scripts": ["joint_controller = joint_controllers.node:main"]},
 )

@@ -10,10 +10,11 @@ import numpy as np
 import pytest
 import yaml
 
-from basesense import metrics, results
-from basesense.experiment import merge
-from basesense.experiment_catalog import CATALOG
-from basesense.series import read
+from experiments import metrics
+from experiments import results
+from experiments.plan import merge
+from experiments.catalog import CATALOG
+from experiments.series import read
 from support.dds import pid_gone
 
 
@@ -123,7 +124,7 @@ def test_short_experiment_run_writes_a_valid_run_folder(tmp_path):
     report = subprocess.run([sys.executable, "-m", "basesense.cli", "report", str(run)], capture_output=True,
                             text=True, check=True).stdout
     assert "| torque |" in report and "(thesis 0.0013)" in report and "![tracking_joint_1.png]" in report
-    assert json.loads((run / "results.json").read_text())["schema"] == "basesense.results/1"
+    assert json.loads((run / "results.json").read_text())["schema"] == "experiments.results/1"
 
 
 @pytest.mark.slow

@@ -1,7 +1,7 @@
 """`basesense experiment` over DDS (three node processes in lockstep, its own ROS_DOMAIN_ID) gives the
 metrics of its offline twin (tests/support/twin.py): the lockstep loop is deterministic, so the DDS run
 and the offline run of the same plan agree bit for bit. This is what lets
-tests/joint_controllers/test_targets_offline.py speak for the DDS experiments.
+tests/experiments/test_targets_offline.py speak for the DDS experiments.
 
 Two cases: the headline puma-fine-triangle (all three controllers), and the Titan path with the most
 parts: titan-payload's torque_pd_payload (hydraulic valve, 7 ms, the payload, the 10 s hold left out
@@ -16,8 +16,11 @@ import sys
 
 import pytest
 
-from basesense import results
-from support.twin import ROOT, offline
+from experiments import results
+from experiments.paths import config_root
+from experiments.twin_catalog import offline
+
+ROOT = config_root()
 
 pytestmark = pytest.mark.slow
 

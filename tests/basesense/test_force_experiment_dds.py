@@ -8,11 +8,11 @@ import sys
 import matplotlib.image
 import pytest
 
-from basesense import results
-from basesense.series import read
-from joint_controllers import force_experiments as fx
-from joint_controllers import force_tuning
-from joint_controllers.force_report import GAINS_FILE
+from experiments import results
+from experiments.series import read
+from experiments import force_bench as fx
+from experiments import force_tuning
+from experiments.force_report import GAINS_FILE
 
 DURATION = 10.0  # s of force task after the 1 s tare (the experiment's --duration; default 20 s)
 LAWS = ("pole", "explicit")

@@ -17,7 +17,7 @@ def inertial_data(friction: bool):
     """The thesis inertial experiment on the simulator (cached per friction setting)."""
     key = ("inertial", friction)
     if key not in _CACHE:
-        from identification.experiments import inertial_experiment
+        from experiments.ident_thesis import inertial_experiment
 
         _CACHE[key] = inertial_experiment(friction=friction)
     return _CACHE[key]

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 import yaml
 
-from identification.calibration import (CalibrationError, Rig, calibrate_b10, calibrate_standard,
-                                        frobenius_error, random_coupling, read_loads_csv,
-                                        simulate_calibration, write_loads_csv)
+from experiments.calibration_rig import CalibrationRig, random_coupling, simulate_calibration
+from identification.calibration import (CalibrationError, calibrate_b10, calibrate_standard, frobenius_error,
+                                        read_loads_csv, write_loads_csv)
 
 OFFSET = np.array([3.0, -2.0, 540.0, 5.0, -4.0, 0.3])  # e.g. the arm bolted on
 
@@ -34,7 +34,7 @@ def test_b10_recovers_the_calibration_matrix(seed):
 
 
 def test_b10_is_exact_for_a_perfect_rig():
-    S, records = _rig_data(0, rig=Rig(misalignment=0, point_error=0, lever_error=0, tilt=(0, 0)), noise=0.0)
+    S, records = _rig_data(0, rig=CalibrationRig(misalignment=0, point_error=0, lever_error=0, tilt=(0, 0)), noise=0.0)
     cal = calibrate_b10(records)
     assert frobenius_error(cal.C, np.linalg.inv(S)) < 1e-10
     assert np.abs(cal.offset - OFFSET).max() < 1e-8
@@ -46,7 +46,7 @@ def test_misalignment_sensitivity_table():
     """Measured, for the report: both methods degrade linearly with the cable misalignment."""
     lines = []
     for deg in (0.0, 0.3, 1.0):
-        S, records = _rig_data(0, rig=Rig(misalignment=np.radians(deg)))
+        S, records = _rig_data(0, rig=CalibrationRig(misalignment=np.radians(deg)))
         C = np.linalg.inv(S)
         lines.append(f"misalignment {deg:.1f} deg: B.10 {100 * frobenius_error(calibrate_b10(records).C, C):.3f} %, "
                      f"B.4 nominal {100 * frobenius_error(calibrate_standard(records).C, C):.3f} %")

@@ -7,7 +7,7 @@ import yaml
 from ident_helpers import inertial_data
 from identification.data import read_csv, write_bag, write_csv
 from identification.mass import group_stops, identify_mass, thesis_poses
-from identification.simdata import make_sim, rest_stops
+from experiments.ident_sim import make_sim, rest_stops
 
 
 @pytest.fixture(scope="module")
@@ -108,7 +108,7 @@ def test_identify_inertial_csv_and_bag(tmp_path, puma, capsys):
     from basesense.identify import main
     from identification.data import Dataset
     from identification.excitation import random_excitation
-    from identification.experiments import thesis_setup
+    from experiments.ident_thesis import thesis_setup
     from identification.inertial import identify_inertial
 
     moving, fixed, lo, hi = thesis_setup(puma)

@@ -5,7 +5,7 @@ import numpy as np
 from identification.base_params import find_base_parameters
 from identification.excitation import (FourierTrajectory, filtered_condition, limits_violation,
                                        optimise_excitation, random_excitation)
-from identification.experiments import thesis_setup
+from experiments.ident_thesis import thesis_setup
 from identification.parameters import ParameterSpace
 
 

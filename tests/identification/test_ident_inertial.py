@@ -7,7 +7,7 @@ import pytest
 from ident_helpers import inertial_data, model_of
 from identification.data import Dataset, DataError
 from identification.excitation import random_excitation
-from identification.experiments import normalized_errors, thesis_setup
+from experiments.ident_thesis import normalized_errors, thesis_setup
 from identification.inertial import identify_inertial, validate_inertial
 from identification.lsq import RankDeficientError
 

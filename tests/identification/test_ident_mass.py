@@ -6,7 +6,7 @@ import pytest
 from identification.data import Dataset, DataError
 from identification.lsq import RankDeficientError
 from identification.mass import group_stops, identify_mass, line_poses, thesis_poses, validate_mass
-from identification.simdata import make_sim, rest_stops
+from experiments.ident_sim import make_sim, rest_stops
 
 NOISE_FREE = {"sensor.noise_sigma": [0.0] * 6, "encoder_resolution": None}
 
@@ -143,7 +143,7 @@ def test_driven_stops_with_physics():
     the time series and the parameters predict other stops at the Table 4.2 level. The servo hunts
     by an encoder count while holding, so a small dynamic wrench remains (not noise: it does not
     average out), hence a looser bound than the 3-sigma test at rest."""
-    from identification.simdata import drive_stops
+    from experiments.ident_sim import drive_stops
 
     sim, cfg, model = make_sim(None, robot="puma550", **{"sensor.noise_sigma": [0, 0, 0, 0.5, 0.5, 0.5],
                                                         "encoder_resolution": [1.0123e-4] * 5, "seed": 4})

@@ -291,7 +291,7 @@ def test_live_inertial_identification(tmp_path):
     the thesis' set-up (joints 1-2 move, 3-5 held), the run completes and the parameters are close."""
     from arm_description import urdf_path
     from arm_description.model import ArmModel
-    from identification.experiments import normalized_errors
+    from experiments.ident_thesis import normalized_errors
     from identification.parameters import ParameterSpace
 
     output = tmp_path / "out" / "inertial.yaml"

@@ -10,7 +10,7 @@ from arm_sim.friction import MODELS, make_friction
 from arm_sim.hydraulics import ServoValve
 from arm_sim.sensor_model import SensorModel
 from arm_sim.simulator import SimConfig
-from basesense_ros.params import Param, flatten
+from basesense_ros.param_spec import Param, flatten
 
 MODES = ("lockstep", "free", "realtime")
 ACTUATORS = ("electric", "hydraulic")

@@ -4,7 +4,7 @@ For each controller of the experiment a fresh graph (arm_sim in lockstep, ft_est
 joint_controller, each its own process on its own ROS_DOMAIN_ID) is launched, every topic is
 recorded to a rosbag2 bag, the simulator is started once everything is connected, and the run ends
 when sim time reaches the experiment's duration. Then the experiment's analysis reads the bags and
-writes ``runs/<name>-<stamp>/``: results.json (schema in :mod:`basesense.results`), PNG plots, the
+writes ``runs/<name>-<stamp>/``: results.json (schema in :mod:`experiments.results`), PNG plots, the
 bags (``bags/<controller>``), the exact params files (``params/<controller>/<node>.yaml``) and the
 node logs (``logs/<controller>/``).
 """
@@ -16,69 +16,21 @@ import signal
 import sys
 import threading
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from datetime import datetime, timezone
 from pathlib import Path
-
-import yaml
 
 from .graph import Graph
 from .launch import LaunchedGraph
 from .record import Recorder
 from .ros_env import CommandError, RosSession
-from . import results
+from experiments import results
+from experiments.paths import config_root
+from experiments.plan import RunPlan, expected_samples, write_params
 
 NODE_PACKAGES = {"arm_sim": ("arm_sim", "arm_sim"), "ft_estimator": ("ft_estimator", "ft_estimator"),
                  "joint_controller": ("joint_controllers", "joint_controller"),
                  "force_controller": ("joint_controllers", "force_controller")}
-
-
-@dataclass
-class RunPlan:
-    """What one controller's run needs: the parameters of every node and the sim time to run."""
-
-    controller: str
-    duration: float  # s of sim time
-    params: dict[str, dict]  # node name -> ros__parameters
-
-
-def config_root() -> Path:
-    """The checkout whose config/ and runs/ are used: $BASESENSE_ROOT (set by scripts/env.sh) or cwd."""
-    import os
-
-    return Path(os.environ.get("BASESENSE_ROOT", Path.cwd()))
-
-
-def load_params(path: Path, node: str) -> dict:
-    """The ros__parameters of ``node`` in a params file."""
-    doc = yaml.safe_load(Path(path).read_text()) or {}
-    if node not in doc:
-        raise CommandError(f"{path} has no section for node {node!r} (it has {sorted(doc)})")
-    return dict(doc[node]["ros__parameters"])
-
-
-def merge(base: dict, overrides: dict) -> dict:
-    """Nested merge of parameter trees; dotted override keys address nested entries."""
-    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in base.items()}
-    for key, value in overrides.items():
-        head, _, rest = key.partition(".")
-        if rest:
-            out[head] = merge(out.get(head, {}) if isinstance(out.get(head), dict) else {}, {rest: value})
-        elif isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = merge(out[key], value)
-        else:
-            out[key] = value
-    return out
-
-
-def write_params(folder: Path, plan: RunPlan) -> dict[str, Path]:
-    folder.mkdir(parents=True, exist_ok=True)
-    files = {}
-    for node, params in plan.params.items():
-        path = folder / f"{node}.yaml"
-        path.write_text(yaml.safe_dump({node: {"ros__parameters": params}}, sort_keys=False))
-        files[node] = path
-    return files
 
 
 def graph_for(files: dict[str, Path]) -> Graph:
@@ -145,13 +97,6 @@ def _stop_requested(plan: RunPlan, sim_time: float, bag: Path) -> None:
                            f"stopped and the bag so far closed: {bag}")
 
 
-def expected_samples(plan: RunPlan) -> int:
-    """Samples of each loop topic the run needs: round(duration / T) periods and the next sample (the
-    sim publishes at t = 0, T, 2T, ...)."""
-    period = float(plan.params["arm_sim"].get("control_period", 0.008))
-    return int(round(plan.duration / period)) + 1
-
-
 def _recorded_enough(recorder: Recorder, needed: int) -> bool:
     counts = [n for t, n in recorder.counts.items() if t in LOOP_TOPICS]
     return bool(counts) and min(counts) >= needed
@@ -174,7 +119,7 @@ def start_problem(run_dir: Path, run: dict) -> str | None:
     so the first samples may miss the estimator: it then tares on a later sample (the arm already
     moving, a bias in every estimate) and the controller answers the first samples without an
     estimate. Such a run is not the experiment (it is not what the offline twin computes)."""
-    from .series import read
+    from experiments.series import read
 
     laws = run.get("laws", [])
     if laws and not any(law in ("torque", "torque_tracking") for law in laws):
@@ -286,7 +231,7 @@ def _controller_node(plan: RunPlan) -> str:
 
 def run_experiment(name: str, robot: str | None, controllers: list[str] | None, seed: int, out: Path | None,
                    duration: float | None = None) -> Path:
-    from .experiment_catalog import CATALOG
+    from experiments.catalog import CATALOG
 
     if name not in CATALOG:
         raise CommandError(f"unknown experiment {name!r}; `basesense experiment --list` lists: {', '.join(CATALOG)}")
@@ -329,7 +274,7 @@ def run_experiment(name: str, robot: str | None, controllers: list[str] | None, 
 
 
 def _cli(args: argparse.Namespace) -> int:
-    from .experiment_catalog import CATALOG
+    from experiments.catalog import CATALOG
 
     if args.list or not args.name:
         for name, exp in CATALOG.items():

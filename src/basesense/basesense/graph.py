@@ -38,6 +38,7 @@ from typing import Any
 import yaml
 
 from .ros_env import CommandError, full_node_name
+from basesense_ros.param_spec import flatten
 
 NODE_KEYS = {"package", "executable", "name", "namespace", "params_files", "parameters",
              "remappings", "env", "args"}
@@ -76,17 +77,6 @@ def format_param_value(value: Any) -> str:
     raise CommandError(f"cannot pass {value!r} ({type(value).__name__}) as a ROS parameter")
 
 
-def _flatten(parameters: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
-    flat: dict[str, Any] = {}
-    for key, value in parameters.items():
-        name = f"{prefix}{key}"
-        if isinstance(value, Mapping):
-            flat.update(_flatten(value, name + "."))
-        else:
-            flat[name] = value
-    return flat
-
-
 def _str_map(value: Any, where: str) -> dict[str, str]:
     if value is None:
         return {}
@@ -113,7 +103,7 @@ class NodeSpec:
         if not self.name:
             self.name = self.executable
         self.params_files = [Path(p) for p in self.params_files]
-        self.parameters = _flatten(self.parameters)
+        self.parameters = flatten(self.parameters)
 
     @property
     def full_name(self) -> str:

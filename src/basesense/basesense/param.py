@@ -23,6 +23,7 @@ import yaml
 
 from .graph import format_param_value
 from .ros_env import CommandError, RosSession, add_ros_arguments, full_node_name
+from basesense_ros.param_spec import flatten
 
 # rcl_interfaces/msg/ParameterType values
 NOT_SET, BOOL, INTEGER, DOUBLE, STRING = 0, 1, 2, 3, 4
@@ -131,16 +132,6 @@ def _node_keys_match(key: str, node: str) -> bool:
     return re.fullmatch(pattern, node) is not None
 
 
-def _flatten(tree: dict, prefix: str = "") -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for key, value in tree.items():
-        if isinstance(value, dict):
-            out.update(_flatten(value, f"{prefix}{key}."))
-        else:
-            out[f"{prefix}{key}"] = value
-    return out
-
-
 def read_params_file(path: Path | str, node: str) -> dict[str, Any]:
     """The parameters a params file gives ``node`` (wildcard entries first, exact ones win)."""
     path = Path(path)
@@ -162,7 +153,7 @@ def read_params_file(path: Path | str, node: str) -> dict[str, Any]:
         entry = data[key]
         if not isinstance(entry, dict) or "ros__parameters" not in entry:
             raise CommandError(f"{path}: entry {key!r} has no ros__parameters")
-        params.update(_flatten(entry["ros__parameters"] or {}))
+        params.update(flatten(entry["ros__parameters"] or {}))
     return params
 
 

@@ -10,7 +10,7 @@ import argparse
 import os
 from pathlib import Path
 
-from . import results
+from experiments import results
 from .ros_env import CommandError
 
 
@@ -76,7 +76,7 @@ def report(runs: list[Path], out: Path | None) -> str:
 
 
 def _cli(args: argparse.Namespace) -> int:
-    from .experiment import config_root
+    from experiments.paths import config_root
 
     if args.runs:
         runs = [Path(r) for r in args.runs]

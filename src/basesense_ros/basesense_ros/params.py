@@ -7,8 +7,6 @@ changes. Doubles must be given as doubles (``12.0``, not ``12``) as everywhere i
 """
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
 from typing import Any, Callable
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
@@ -16,61 +14,26 @@ from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-Check = Callable[[Any], "str | None"]
+from basesense_ros.param_spec import Param
 
 
-@dataclass(frozen=True)
-class Param:
-    """One parameter: name, default (its type fixes the parameter type), description and limits.
-
-    ``low``/``high`` bound a number or every element of a number array; ``choices`` lists the allowed
-    strings; ``length`` fixes an array's length (None = any); ``check`` returns a reason or None.
-    """
-
-    name: str
-    default: Any
-    description: str
-    low: float | None = None
-    high: float | None = None
-    choices: tuple[str, ...] | None = None
-    length: int | None = None
-    read_only: bool = False
-    check: Check | None = None
-    unit: str = ""
-
-    def descriptor(self) -> ParameterDescriptor:
-        text = self.description + (f" [{self.unit}]" if self.unit else "")
-        if self.choices:
-            text += f" (one of: {', '.join(self.choices)})"
-        if self.length is not None:
-            text += f" ({self.length} values)"
-        d = ParameterDescriptor(name=self.name, description=text, read_only=self.read_only)
-        if self.low is not None and self.high is not None and not isinstance(self.default, (list, bool)):
-            if isinstance(self.default, int):
-                d.integer_range = [IntegerRange(from_value=int(self.low), to_value=int(self.high), step=0)]
-            else:
-                d.floating_point_range = [FloatingPointRange(from_value=float(self.low),
-                                                             to_value=float(self.high), step=0.0)]
-        elif self.low is not None or self.high is not None:
-            d.additional_constraints = f"each value in [{self.low}, {self.high}]"
-        return d
-
-    def validate(self, value: Any) -> str | None:
-        """The reason ``value`` is not acceptable, or None."""
-        values = list(value) if isinstance(value, (list, tuple)) else [value]
-        if isinstance(self.default, list) and self.length is not None and len(values) != self.length:
-            return f"{self.name} needs {self.length} values, got {len(values)}: {list(values)}"
-        for v in values:
-            if isinstance(v, float) and not math.isfinite(v):
-                return f"{self.name} must be finite, got {v}"
-            if isinstance(v, (int, float)) and not isinstance(v, bool):
-                if self.low is not None and v < self.low:
-                    return f"{self.name} = {v} is below its minimum {self.low}{' ' + self.unit if self.unit else ''}"
-                if self.high is not None and v > self.high:
-                    return f"{self.name} = {v} is above its maximum {self.high}{' ' + self.unit if self.unit else ''}"
-            if self.choices is not None and v not in self.choices:
-                return f"{self.name} = '{v}' is not one of {list(self.choices)}"
-        return self.check(value) if self.check else None
+def descriptor(spec: Param) -> ParameterDescriptor:
+    """The ROS descriptor of ``spec``: description with unit and choices, integer or floating-point range."""
+    text = spec.description + (f" [{spec.unit}]" if spec.unit else "")
+    if spec.choices:
+        text += f" (one of: {', '.join(spec.choices)})"
+    if spec.length is not None:
+        text += f" ({spec.length} values)"
+    d = ParameterDescriptor(name=spec.name, description=text, read_only=spec.read_only)
+    if spec.low is not None and spec.high is not None and not isinstance(spec.default, (list, bool)):
+        if isinstance(spec.default, int):
+            d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high), step=0)]
+        else:
+            d.floating_point_range = [FloatingPointRange(from_value=float(spec.low),
+                                                         to_value=float(spec.high), step=0.0)]
+    elif spec.low is not None or spec.high is not None:
+        d.additional_constraints = f"each value in [{spec.low}, {spec.high}]"
+    return d
 
 
 def _plain(value: Any) -> Any:
@@ -99,7 +62,7 @@ class ParamSet:
         if isinstance(spec.default, list) and not spec.default:
             raise ValueError(f"parameter {spec.name}: give a typed non-empty default")
         try:
-            got = _plain(self.node.declare_parameter(spec.name, spec.default, spec.descriptor()).value)
+            got = _plain(self.node.declare_parameter(spec.name, spec.default, descriptor(spec)).value)
         except ParameterException as err:  # e.g. a --params-file value of the wrong type or range
             raise ValueError(f"invalid start-up parameter {spec.name}: {err}") from None
         reason = spec.validate(got)
@@ -134,15 +97,3 @@ class ParamSet:
                 return SetParametersResult(successful=False, reason=str(err))
         self.values.update(changes)
         return SetParametersResult(successful=True)
-
-
-def flatten(tree: dict, prefix: str = "") -> dict:
-    """Nested ros__parameters YAML as the flat dotted names ROS gives the parameters."""
-    flat = {}
-    for key, value in tree.items():
-        name = f"{prefix}{key}"
-        if isinstance(value, dict):
-            flat.update(flatten(value, name + "."))
-        else:
-            flat[name] = value
-    return flat

@@ -12,12 +12,11 @@ Modules:
   inertial     filtered inertial identification, static pass, validation (4.3)
   excitation   Fourier excitation trajectories optimised for the filtered condition number
   realize      a physically consistent per-link realisation; what the base parameters determine
-  calibration  calibration matrix by rows (B.10) and the standard method (B.4); a simulated rig
+  calibration  calibration matrix by rows (B.10) and the standard method (B.4)
   conventional identification from actuator torques, for comparison
   data         Dataset, CSV and rosbag2 input/output, a streaming Recorder for nodes
   result       Identification result and its YAML parameter file
   plots        PNG plots (Figs 4.2-4.3, 4.9)
-  simdata      experiments on the arm_sim simulator (tests, benchmarks)
 """
 from identification.base_params import BaseParameters, find_base_parameters
 from identification.data import Dataset, DataError, Recorder, read_bag, read_csv, read_input, write_bag, write_csv

@@ -62,7 +62,8 @@ from std_srvs.srv import Trigger
 from arm_description import urdf_path
 from arm_description.model import ArmModel
 from basesense_ros import messages as m
-from basesense_ros.params import Param, ParamSet
+from basesense_ros.param_spec import Param
+from basesense_ros.params import ParamSet
 from basesense_ros.spin import main as spin_main
 
 NS = 1_000_000_000

@@ -1,5 +1,5 @@
 """joint_controllers: position and torque control with base-sensor torque feedback (Iagnemma 1997,
-ch. 2.3.1, 2.5.1, 3.4). Pure library (no ROS) plus the ``joint_controller`` node.
+ch. 2.3.1, 2.5.1). Pure library (no ROS) plus the ``joint_controller`` node.
 
 Modules::
 
@@ -7,8 +7,6 @@ Modules::
                   (Fig 2.8, eqs 3.7-3.8); Gains, JointConfig, JointController, ArmController
     trajectories  Hold, Step, Triangle, Sine, TorqueTriangle, CartesianCircle (IK); TrajectorySpec, build
     outer_loop    the shared outer-loop rule (Kp, Kd from J_eff, the period and the delay)
-    tuning        the fair tuning procedure (75 % of each integral gain's instability limit), CLI
-    harness       offline closed loop with arm_sim (and a stand-in tare estimate)
     config        the node's parameter specs and their translation into configs
     node          the joint_controller node (lockstep contract, controller_state layout)
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from basesense_ros.params import Param, flatten
+from basesense_ros.param_spec import Param, flatten
 from joint_controllers import laws, outer_loop
 from joint_controllers.laws import GAIN_RANGES, Gains, JointConfig
 from joint_controllers.trajectories import TYPES, TrajectorySpec

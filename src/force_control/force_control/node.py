@@ -1,0 +1,327 @@
+"""force_controller node: force control of one joint with base-sensor torque feedback (thesis ch. 3),
+over DDS. A thin wrapper of :class:`force_control.session.ForceSession` (tare phase, F_des
+schedule, one :class:`~force_control.cycle.ForceCycle` period: contact estimate of eq 3.3,
+force law of eqs 3.6-3.8 / 3.9-3.12 / explicit, safety supervisor; the other joints held by PD +
+gravity feed-forward).
+
+Subscribes ``joint_states`` (sensor_msgs/JointState: position, velocity; empty velocity = backward
+difference), ``base_wrench`` (geometry_msgs/WrenchStamped, the raw base wrench, for the contact force
+estimate) and ``estimated_joint_torque`` (sensor_msgs/JointState effort: ft_estimator in ``tare``
+mode with ``remove_gravity``, eqs 2.10-2.11; header.stamp = the sample's stamp). Publishes
+``effort_command`` (std_msgs/Float64MultiArray in ``joint_order``) and ``force_state``.
+
+LOCKSTEP CONTRACT (as joint_controller's): exactly one command per joint_states sample, never two for
+the same stamp. A sample is answered once its base_wrench and its estimate with the same stamp have
+arrived too (in any order). Safety net: a sample still missing one of them after ``estimate_timeout``
+s (wall clock) is answered with the last ones received (with a warning, counted in diagnostics); the
+late message is then ignored. A stamp older than the last one answered means the time source
+restarted (arm_sim ~/reset): the session restarts (new tare) with the current parameters. A repeated
+stamp is dropped. Malformed messages (missing joints, short fields, non-finite values) are dropped
+with a throttled warning; the node keeps going.
+
+``force_state`` (std_msgs/Float64MultiArray): layout.dim[0].label = the field names comma-separated,
+``STATE_FIELDS``: stamp (s), phase (0 tare, 1 force), t (s since the end of the tare), f_des (N),
+f_meas (N, base-sensor contact estimate along the surface normal), command (N·m, task joint), tau_des
+(N·m), tau_est (N·m, the task joint's estimate used), q (rad, task joint encoder), stopped (1 after a
+safety stop), limited (1 when the command was clipped at safety.torque_limit).
+
+Parameters: :mod:`force_control.config` (``basesense param describe`` shows ranges and
+units). ``force.*``, ``safety.*``, ``gravity_feedforward`` and ``estimate_timeout`` act from the next
+sample; the law, gains, task, contact and hold parameters are checked when set (an invalid
+combination is refused with the reason) and take effect at the next start of the force task (the
+next time-source restart), so a running contact is never switched to another law mid-push.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections import OrderedDict
+from dataclasses import replace
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import WrenchStamped
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+
+from arm_description import urdf_path
+from arm_description.model import ArmModel
+from basesense_ros import messages as m
+from basesense_ros.params import ParamSet
+from basesense_ros.qos import loop_qos
+from basesense_ros.spin import main as spin_main
+from force_control import config as fc
+from force_control.session import ForceSession
+
+STATE_FIELDS = ("stamp", "phase", "t", "f_des", "f_meas", "command", "tau_des", "tau_est", "q", "stopped", "limited")
+KEEP = 200  # pending samples / early messages remembered
+
+
+def parse_joint_states(msg: JointState, names: list[str]) -> tuple[np.ndarray, np.ndarray | None]:
+    """(q, v or None) of ``names``; ValueError naming the problem."""
+    q = m.select(msg, "position", names)
+    v = None if len(msg.velocity) == 0 else m.select(msg, "velocity", names)
+    for what, x in (("position", q), ("velocity", v)):
+        if x is not None and not np.all(np.isfinite(x)):
+            raise ValueError(f"joint_states.{what} holds non-finite values {x.tolist()}")
+    return q, v
+
+
+def parse_wrench(msg: WrenchStamped) -> np.ndarray:
+    w = m.wrench_array(msg)
+    if not np.all(np.isfinite(w)):
+        raise ValueError(f"base_wrench holds non-finite values {w.tolist()}")
+    return w
+
+
+def parse_estimate(msg: JointState, names: list[str]) -> np.ndarray:
+    tau = m.select(msg, "effort", names)
+    if not np.all(np.isfinite(tau)):
+        raise ValueError(f"estimated_joint_torque.effort holds non-finite values {tau.tolist()}")
+    return tau
+
+
+class ForceControllerNode(Node):
+    def __init__(self, **kwargs):
+        super().__init__("force_controller", **kwargs)
+        self.params = ParamSet(self, fc.base_params(), self._on_change)
+        self.model = ArmModel.from_urdf(urdf_path(self.params["robot"]))
+        self.params.add(fc.robot_params(self.model))
+        self.names = self.model.joint_names
+        self.order = list(self.params["joint_order"])
+        self.to_order = np.array([self.names.index(n) for n in self.order])
+        self.joint = self.names.index(self.params["task.joint"])
+        self._rule_cache: dict = {}
+        self.last_q = None
+        self._check(self.params.values)  # a bad start-up combination: exit 2 with the reason
+        self.session: ForceSession | None = None
+        self.last_stamp = None  # ns of the last sample answered
+        self.last_wrench = None
+        self.last_est = None
+        self.pending: OrderedDict[int, dict] = OrderedDict()  # stamp -> {"js", "wrench", "est", "since"}
+        self.answered = 0
+        self.dropped = 0
+        self.timeouts = 0
+        self.timed_out: set[int] = set()
+        self.stop_reason = ""
+        qos = loop_qos()
+        self.pub_cmd = self.create_publisher(Float64MultiArray, "effort_command", qos)
+        self.pub_state = self.create_publisher(Float64MultiArray, "force_state", qos)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "diagnostics", 10)
+        self.create_subscription(JointState, "joint_states", self._on_joint_states, qos)
+        self.create_subscription(WrenchStamped, "base_wrench", self._on_wrench, qos)
+        self.create_subscription(JointState, "estimated_joint_torque", self._on_estimate, qos)
+        self.create_timer(1.0, self._publish_diagnostics)
+        self.create_timer(0.05, self._check_timeouts)
+        self.get_logger().info(f"force_controller: {self.params['robot']} {self.params['task.joint']} law "
+                               f"{self.params['law']} gains {fc.law_gains(self.params.values)}, schedule "
+                               f"{self.params['force.schedule']}, period {self.params['control_period'] * 1e3:g} ms")
+
+    # ------------------------------------------------------------ parameters
+    def _probe_q(self, values: dict) -> np.ndarray:
+        """The configuration a parameter change is checked at: the running task's first sample (its
+        hold positions, so the outer-loop rule is not recomputed), else hold.positions."""
+        session = getattr(self, "session", None)
+        if session is not None and session.hold_at is not None:
+            return session.hold_at
+        return np.asarray(values["hold.positions"], dtype=float)
+
+    def _rule(self, values: dict, q) -> tuple:
+        key = tuple(np.round(np.asarray(q, dtype=float), 12))
+        if key not in self._rule_cache:
+            self._rule_cache = {key: fc.hold_gains(self.model, q, values["control_period"], values["command_delay"])}
+        return self._rule_cache[key]
+
+    def _check(self, values: dict) -> None:
+        """Build a session from ``values`` at a probe configuration: ValueError with the reason."""
+        q = self._probe_q(values)
+        q_hold = q if values["hold.at_first_sample"] else np.asarray(values["hold.positions"], float)
+        ForceSession(self.model, fc.session_config(values, self.model, q, self._rule(values, q_hold)))
+
+    def _on_change(self, changes: dict) -> None:
+        if not hasattr(self, "session"):
+            return
+        values = {**self.params.values, **changes}
+        self._check(values)
+        live = {k: v for k, v in changes.items() if k.startswith(fc.LIVE)}
+        if self.session is not None and live:
+            self.session.set_schedule(fc.schedule(values))
+            self.session.set_limits(fc.safety(values))
+            self.session.config = replace(self.session.config, gravity_feedforward=values["gravity_feedforward"])
+        later = sorted(set(changes) - set(live))
+        if later and self.session is not None:
+            self.get_logger().info(f"{later} take effect at the next start of the force task")
+
+    # ------------------------------------------------------------ input
+    def _warn(self, text: str) -> None:
+        self.dropped += 1
+        self.get_logger().warn(text, throttle_duration_sec=1.0)
+
+    def _slot(self, stamp: int) -> dict | None:
+        """The pending entry of ``stamp`` (created), or None if that stamp was answered already."""
+        if stamp in self.timed_out or (self.last_stamp is not None and stamp == self.last_stamp):
+            return None
+        slot = self.pending.get(stamp)
+        if slot is None:
+            slot = self.pending[stamp] = {"since": time.monotonic()}
+            while len(self.pending) > KEEP:
+                self.pending.popitem(last=False)
+        return slot
+
+    def _on_joint_states(self, msg: JointState) -> None:
+        stamp = m.stamp_ns(msg.header.stamp)
+        try:
+            q, v = parse_joint_states(msg, self.names)
+        except ValueError as err:
+            self._warn(f"dropped joint_states at {stamp * 1e-9:.6f} s: {err}")
+            return
+        if (self.last_stamp is not None and stamp == self.last_stamp) or "js" in self.pending.get(stamp, {}):
+            self._warn(f"dropped a repeated joint_states sample at {stamp * 1e-9:.6f} s")
+            return
+        if self.last_stamp is not None and stamp < self.last_stamp:
+            self.get_logger().info(f"joint_states time went back to {stamp * 1e-9:.6f} s: restarting the force task")
+            self._restart(stamp)
+        slot = self._slot(stamp)
+        if slot is None:
+            return
+        slot["js"] = (q, v)
+        slot["since"] = time.monotonic()
+        self._try(stamp)
+
+    def _on_wrench(self, msg: WrenchStamped) -> None:
+        stamp = m.stamp_ns(msg.header.stamp)
+        try:
+            w = parse_wrench(msg)
+        except ValueError as err:
+            self._warn(f"dropped base_wrench at {stamp * 1e-9:.6f} s: {err}")
+            return
+        slot = self._slot(stamp)
+        if slot is not None:
+            slot["wrench"] = w
+            self._try(stamp)
+
+    def _on_estimate(self, msg: JointState) -> None:
+        stamp = m.stamp_ns(msg.header.stamp)
+        try:
+            tau = parse_estimate(msg, self.names)
+        except ValueError as err:
+            self._warn(f"dropped estimated_joint_torque at {stamp * 1e-9:.6f} s: {err}")
+            return
+        slot = self._slot(stamp)
+        if slot is not None:
+            slot["est"] = tau
+            self._try(stamp)
+
+    def _try(self, stamp: int) -> None:
+        slot = self.pending.get(stamp)
+        if slot is None or not all(k in slot for k in ("js", "wrench", "est")):
+            return
+        del self.pending[stamp]
+        for old in [s for s in self.pending if s < stamp and "js" in self.pending[s]]:
+            del self.pending[old]  # superseded samples, never answered
+        self._answer(stamp, slot["js"], slot["wrench"], slot["est"])
+
+    def _check_timeouts(self) -> None:
+        timeout = self.params["estimate_timeout"]
+        waiting = [(s, e) for s, e in self.pending.items() if "js" in e]
+        if timeout <= 0 or not waiting:
+            return
+        stamp, slot = waiting[0]
+        if time.monotonic() - slot["since"] < timeout:
+            return
+        missing = [k for k in ("wrench", "est") if k not in slot]
+        wrench = slot.get("wrench", self.last_wrench)
+        est = slot.get("est", self.last_est)
+        del self.pending[stamp]
+        self.timeouts += 1
+        self.timed_out.add(stamp)
+        while len(self.timed_out) > KEEP:
+            self.timed_out.discard(min(self.timed_out))
+        self.get_logger().warn(f"no {' and no '.join(missing)} for the sample at {stamp * 1e-9:.6f} s after "
+                               f"{timeout:g} s: answered with the last ones received", throttle_duration_sec=1.0)
+        if wrench is None or est is None:
+            wrench = np.zeros(6) if wrench is None else wrench
+            est = np.zeros(len(self.names)) if est is None else est
+        self._answer(stamp, slot["js"], wrench, est)
+
+    def _restart(self, stamp: int) -> None:
+        self.session = None
+        self.last_stamp = self.last_q = None
+        for old in [s for s in self.pending if s > stamp]:  # the old run's; the new run's inputs are kept
+            del self.pending[old]
+        self.timed_out.clear()
+        self.stop_reason = ""
+
+    # ------------------------------------------------------------ control
+    def _answer(self, stamp: int, js, wrench, est) -> None:
+        q, v = js
+        period = self.params["control_period"]
+        if v is None:
+            v = np.zeros_like(q) if self.last_q is None else (q - self.last_q) / period
+        if self.session is None:
+            values = self.params.values
+            q_hold = q if values["hold.at_first_sample"] else np.asarray(values["hold.positions"], float)
+            try:
+                self.session = ForceSession(self.model, fc.session_config(values, self.model, q,
+                                                                          self._rule(values, q_hold)))
+            except ValueError as err:  # e.g. no task direction at this configuration
+                self.get_logger().error(f"force task cannot start ({err}); sending gravity feed-forward only")
+                self._publish(stamp, self.model.gravity_torque(q), None, q, est)
+                return
+        out = self.session.step(q, v, wrench, est)
+        self.last_q, self.last_wrench, self.last_est = q, wrench, est
+        if out.stopped and not self.stop_reason:
+            self.stop_reason = out.reason
+            self.get_logger().warn(f"force task stopped at t = {out.t:.3f} s: {out.reason}")
+        self._publish(stamp, out.command, out, q, est)
+
+    def _publish(self, stamp, command, out, q, est) -> None:
+        if not np.all(np.isfinite(command)):  # never send NaN: feed-forward only
+            self._warn(f"non-finite command {command.tolist()} at {stamp * 1e-9:.6f} s: sending gravity only")
+            command = self.model.gravity_torque(q)
+        self.pub_cmd.publish(m.multiarray(np.asarray(command)[self.to_order], label="joint_order"))
+        self.last_stamp = stamp
+        self.answered += 1
+        j = self.joint
+        nan = math.nan
+        if out is None:
+            row = [stamp * 1e-9, 0.0, nan, nan, nan, command[j], nan, est[j], q[j], 0.0, 0.0]
+        else:
+            row = [stamp * 1e-9, 1.0 if out.phase == "force" else 0.0, out.t, out.f_des, out.f_meas, command[j],
+                   float(out.tau_des[0]), est[j], q[j], float(out.stopped), float(out.limited[0])]
+        msg = Float64MultiArray()
+        msg.layout.dim = [MultiArrayDimension(label=",".join(STATE_FIELDS), size=len(row), stride=len(row))]
+        msg.data = [float(x) for x in row]
+        self.pub_state.publish(msg)
+
+    def _publish_diagnostics(self) -> None:
+        status = DiagnosticStatus(name="force_controller", hardware_id=self.params["robot"])
+        waiting = sum("js" in e for e in self.pending.values())
+        bad = self.dropped or waiting or self.timeouts or self.stop_reason
+        status.level = DiagnosticStatus.WARN if bad else DiagnosticStatus.OK
+        parts = [f"{self.dropped} messages dropped"] if self.dropped else []
+        if waiting:
+            parts.append(f"{waiting} samples waiting for base_wrench / estimated_joint_torque")
+        if self.timeouts:
+            parts.append(f"{self.timeouts} samples answered without their inputs (timeout)")
+        if self.stop_reason:
+            parts.append(f"force task stopped: {self.stop_reason}")
+        status.message = ", ".join(parts) or "ok"
+        phase = "idle" if self.session is None else ("force" if self.session.started else "tare")
+        status.values = [KeyValue(key="answered", value=str(self.answered)),
+                         KeyValue(key="timeouts", value=str(self.timeouts)),
+                         KeyValue(key="phase", value=phase),
+                         KeyValue(key="law", value=self.params["law"]),
+                         KeyValue(key="stopped", value=self.stop_reason),
+                         KeyValue(key="last_stamp", value="" if self.last_stamp is None else f"{self.last_stamp * 1e-9:.6f}")]
+        self.pub_diag.publish(DiagnosticArray(status=[status]))
+
+
+def main(argv=None) -> int:
+    return spin_main("force_controller", ForceControllerNode, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
