@@ -30,7 +30,7 @@ from experiments.plan import RunPlan, expected_samples, write_params
 
 NODE_PACKAGES = {"arm_sim": ("arm_sim", "arm_sim"), "ft_estimator": ("ft_estimator", "ft_estimator"),
                  "joint_controller": ("joint_controllers", "joint_controller"),
-                 "force_controller": ("joint_controllers", "force_controller")}
+                 "force_controller": ("force_control", "force_controller")}
 
 
 def graph_for(files: dict[str, Path]) -> Graph:
