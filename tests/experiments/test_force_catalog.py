@@ -4,6 +4,8 @@ on synthetic staircases (tracked, stuck, diverged)."""
 import numpy as np
 import pytest
 
+from force_control.contact import DEFAULT_SIGMA
+
 from arm_description import urdf_path
 from arm_description.model import ArmModel
 from experiments.paths import config_root
@@ -18,7 +20,7 @@ def test_force_experiments_are_registered():
     for name in ("force-step", "force-resolution", "force-noise"):
         assert isinstance(CATALOG[name], ForceExperiment)
     assert CATALOG["force-step"].controllers == ["integral", "damping", "pole", "explicit"]
-    assert CATALOG["force-noise"].noise_sigma == fx.NOISE_SIGMA
+    assert CATALOG["force-noise"].noise_sigma == DEFAULT_SIGMA
 
 
 @pytest.mark.parametrize("name", ["force-step", "force-resolution", "force-noise"])

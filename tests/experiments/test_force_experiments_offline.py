@@ -14,6 +14,7 @@ import pytest
 from experiments import force_bench as fx
 from experiments import force_tuning
 from experiments.force_report import GAINS_FILE
+from force_control.cycle import THESIS_POLE
 
 GAINS = force_tuning.load(GAINS_FILE)
 XFAIL_RESOLUTION = ("measured 1-2 N with the committed gains (thesis simulation: 0.1 N): with true stiction and "
@@ -39,8 +40,8 @@ def test_gains_file_follows_the_rule():
         assert len(sw["trials"]) == sw["budget"] + 1, law  # the same budget for every law
     g = doc["gains"]
     assert g["integral"]["k_int"] == doc["sweeps"]["integral"]["tuned"]
-    assert g["pole"]["pole"] == fx.THESIS_POLE
-    assert g["explicit"]["blend"] == g["explicit"]["pole"] == fx.THESIS_POLE
+    assert g["pole"]["pole"] == THESIS_POLE
+    assert g["explicit"]["blend"] == g["explicit"]["pole"] == THESIS_POLE
     assert g["implicit_pd"]["kp"] == g["implicit_torque"]["kp"]  # one shared outer loop
 
 

@@ -66,19 +66,16 @@ def test_cli_runs_with_a_progress_line(tmp_path):
     assert out.exists() and out.with_name("cli.sweep.yaml").exists()
 
 
-def test_tare_stand_in_is_eq_2_10_and_exact_for_joint_1(setup):
-    est = harness.TareEstimate(setup.model)
-    q = np.array([0.3, 0.2, -0.9, 0.1, 0.2])
-    try:
-        from ft_estimator.torque_map import torque_map
-    except ImportError:
-        torque_map = None
-    if torque_map is not None:  # the same A(q) as ft_estimator's (it should replace the stand-in)
-        assert np.allclose(est.torque_map(q), torque_map(setup.model, q))
+def test_twin_estimate_is_eq_2_10_tare_and_exact_for_joint_1(setup):
+    """The twin's torque estimate is ft_estimator's tare mode with remove_gravity (what the DDS runs
+    use): for joint 1 (no proximal moving body) it is the transmitted torque minus the tare's gravity."""
+    est = harness.tare_estimator(setup.model)
+    assert est.config.mode == "tare" and est.config.remove_gravity
     sim = setup.sim
     s = sim.reset(setup.q0)
-    est.tare(s.wrench)
+    est.update(0.0, s.position, s.wrench)
     for k in range(50):
         s = sim.advance(setup.model.gravity_torque(s.position) + [12 * np.sin(0.2 * k), 0, 0, 0, 0])
     g0 = setup.model.gravity_torque(setup.q0)
-    assert est(s.position, s.wrench)[0] == pytest.approx(s.transmitted[0] - g0[0], rel=1e-8, abs=1e-9)
+    tau = est.output(est.update(s.time, s.position, s.wrench))
+    assert tau[0] == pytest.approx(s.transmitted[0] - g0[0], rel=1e-8, abs=1e-9)

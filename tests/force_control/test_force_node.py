@@ -46,7 +46,7 @@ def test_session_is_the_offline_bench_sample_by_sample(bench):
     """The node's session driven by the simulator is the offline run (ft_estimator tare mode:
     W_tare = the first sample), bit for bit: same tare, same law, same holds."""
     law, duration = "pole", 0.8
-    off = fx.run(bench, fx.make_law(bench, law, GAINS[law]), StepSchedule(10.0, 0.1), duration,
+    off = fx.run(bench, bench.cycle(law, GAINS[law]), StepSchedule(10.0, 0.1), duration,
                  estimate_tare="first")
     cfg = fc.session_config(bench_values(bench, law), bench.model, bench.q0)
     assert np.allclose(cfg.task.d, bench.task.d, atol=1e-12)

@@ -10,11 +10,12 @@ from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
-NS = 1_000_000_000
+from basesense_ros.stamps import NS, to_ns
 
 
 def to_time(seconds: float) -> Time:
-    ns = int(round(seconds * NS))
+    """The stamp of sim time ``seconds`` (whole nanoseconds, :func:`basesense_ros.stamps.to_ns`)."""
+    ns = to_ns(seconds)
     return Time(sec=ns // NS, nanosec=ns % NS)
 
 

@@ -27,14 +27,16 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from experiments.twin import closed_loop
+from force_control.session import ForceSession, SessionConfig, TareWindow
+from ft_estimator.modes import tare_torques
 from ft_estimator.torque_map import torque_map
 from experiments.paths import config_file
-from force_control.contact import ContactEstimatorConfig
-from force_control.cycle import FORCE_LAWS, THESIS_POLE, Context, ForceCycle  # noqa: F401 (re-exported)
+from force_control.contact import DEFAULT_SIGMA, ContactEstimatorConfig
+from force_control.cycle import FORCE_LAWS, ForceCycle
 from force_control.laws import ForceTask
 from force_control.safety import ContactSupervisor
 from force_control.schedules import LadderSchedule, StepSchedule
-from joint_controllers.laws import Gains, JointConfig, JointController
 from joint_controllers.outer_loop import design, effective_inertia
 
 THESIS_Q0 = (0.0, 0.0, math.pi / 2, 0.0, 0.0)
@@ -119,21 +121,18 @@ class Bench:
     def contact_inertia(self) -> float:
         return effective_inertia(self.model, self.q0, self.setup.joint)
 
-    def hold_controllers(self) -> dict[int, JointController]:
-        return {j: JointController(JointConfig("pd", Gains(kp=self.outer[j].kp, kd=self.outer[j].kd),
-                                               self.period, float(self.effort[j]), name=self.config.joint_names[j]))
-                for j in range(self.n) if j != self.setup.joint}
+    def cycle(self, law: str, gains: dict) -> ForceCycle:
+        """The force joint's cycle for law ``law`` (gains keys: :func:`force_control.cycle.make_law`);
+        the implicit laws' Kp, Kd default to the shared outer loop, K_env to the set-up's."""
+        o = self.outer[self.setup.joint]
+        return ForceCycle(self.model, law, gains, self.task, self.effort, self.period,
+                          contact=self.contact_config(), k_env=self.setup.k_env, outer=(o.kp, o.kd))
 
     def contact_config(self) -> ContactEstimatorConfig:
         """model_tare / normal fit, weights from the configured noise (the default ratio when off)."""
-        sigma = tuple(float(s) if s > 0 else d for s, d in zip(self.setup.noise_sigma,
-                                                                 (0.5, 0.5, 0.5, 0.05, 0.05, 0.05)))
+        sigma = tuple(float(s) if s > 0 else d for s, d in zip(self.setup.noise_sigma, DEFAULT_SIGMA))
         return ContactEstimatorConfig(static="model_tare", solve="normal", frame=self.setup.frame,
                                       normal=tuple(float(x) for x in self.geometry.normal), sigma=sigma)
-
-
-
-
 
 
 # -------------------------------------------------------------------------------- the loop
@@ -163,6 +162,62 @@ class ForceRun:
 TARE_TIME = 1.0  # s
 
 
+class BenchStep:
+    """One sample of the force_controller node on the bench: the node's own
+    :class:`~force_control.session.ForceSession` (tare phase, schedule, cycle, holds), fed the torque
+    estimate of ft_estimator's tare mode (eqs 2.10-2.11) with W_tare = the first sample's wrench
+    (``"first"``, what ft_estimator does over DDS) or the session's tare (``"mean"``)."""
+
+    FIELDS = ("t", "f_des", "f_true", "f_meas", "command", "tau_des", "tau_est", "q", "q_true")
+
+    def __init__(self, bench: Bench, session: ForceSession, steps: int, estimate_tare: str, abort=None):
+        self.bench, self.session, self.abort = bench, session, abort
+        self.estimate_tare = estimate_tare
+        self.pre = session.tare_samples
+        self.tare = TareWindow(self.pre)  # the estimate's own "mean" tare (the session keeps its own)
+        self.w_first = None
+        self.cols = {k: np.zeros(steps) for k in self.FIELDS}
+        self.saturated = np.zeros(steps, dtype=bool)
+        self.stopped = np.zeros(steps, dtype=bool)
+        self.reason, self.aborted, self.done = "", "", steps
+
+    def __call__(self, k: int, s) -> np.ndarray | None:
+        bench, j = self.bench, self.bench.setup.joint
+        if self.w_first is None:
+            self.w_first = s.wrench.copy()
+        self.tare.add(k, s.position, s.wrench)
+        tau_est = np.zeros(bench.n)
+        if k >= self.pre:
+            w_tare = self.tare.wrench if self.estimate_tare == "mean" else self.w_first
+            tau_est = tare_torques(torque_map(bench.model, s.position), s.wrench, w_tare)
+        out = self.session.step(s.position, s.velocity, s.wrench, tau_est)
+        if out.phase == "tare":
+            return out.command
+        i = k - self.pre
+        u = out.command
+        self.stopped[i], self.reason = out.stopped, out.reason
+        f_true = float(bench.geometry.normal @ s.contact_force)
+        for key, val in (("t", out.t), ("f_des", out.f_des), ("f_true", f_true), ("f_meas", out.f_meas),
+                         ("command", u[j]), ("tau_des", out.tau_des[0]), ("tau_est", tau_est[j]),
+                         ("q", s.position[j]), ("q_true", s.true_position[j])):
+            self.cols[key][i] = val
+        self.saturated[i] = abs(u[j]) >= float(bench.effort[j]) * (1 - 1e-9)
+        if not np.all(np.isfinite(u)):
+            self.done, self.aborted = i + 1, "non-finite command"
+            return None
+        if self.abort is not None:
+            why = self.abort(i, f_true, u[j], s.true_position[j] - bench.q0[j])
+            if why:
+                self.done, self.aborted = i + 1, why
+                return None
+        return u
+
+    def record(self) -> ForceRun:
+        d = self.done
+        return ForceRun(*(self.cols[key][:d] for key in self.FIELDS), self.saturated[:d], self.stopped[:d],
+                        self.reason, self.aborted)
+
+
 def run(bench: Bench, cycle: ForceCycle, schedule, duration: float, supervisor: ContactSupervisor | None = None,
         abort=None, estimate_tare: str = "mean") -> ForceRun:
     """``duration`` s of closed loop from rest at q0 touching the surface.
@@ -170,8 +225,9 @@ def run(bench: Bench, cycle: ForceCycle, schedule, duration: float, supervisor: 
     First ``TARE_TIME`` s with every joint held (the tare: mean wrench and position over its second
     half, as a real tare averages the sensor); then ``cycle`` runs the force joint
     (:class:`ForceCycle`: contact estimate, law, optional supervisor) while joints 2-5 hold q0 with
-    PD + gravity feed-forward. Times in the record (and the schedule's t) count from the end of the
-    tare. ``abort(k, f_true, command, dq)`` may return a reason string to stop early.
+    PD + gravity feed-forward: the force_controller node's session, sample by sample. Times in the
+    record (and the schedule's t) count from the end of the tare. ``abort(k, f_true, command, dq)``
+    may return a reason string to stop early.
 
     ``estimate_tare``: the W_tare of the torque estimate, ``"mean"`` (the tare above) or ``"first"``
     (the wrench of the very first sample: what ft_estimator's ``tare`` mode does over DDS, so the
@@ -179,80 +235,17 @@ def run(bench: Bench, cycle: ForceCycle, schedule, duration: float, supervisor: 
     """
     if estimate_tare not in ("mean", "first"):
         raise ValueError(f"estimate_tare = '{estimate_tare}' is not one of ['mean', 'first']")
-    sim, model, j = bench.sim, bench.model, bench.setup.joint
-    s = sim.reset(bench.q0)
-    w_first = s.wrench.copy()
-    holds = bench.hold_controllers()
     if supervisor is not None:
         cycle.supervisor = supervisor
-    # tare phase: every joint held (joint 1 by stiction, with its feed-forward only) for TARE_TIME;
-    # the tare is the mean wrench (and position) over its second half, after the start transient
-    pre = int(round(TARE_TIME / bench.period))
-    wrenches, positions = [], []
-    for k in range(pre):
-        g = model.gravity_torque(s.position)
-        u = g.copy()
-        for i, hc in holds.items():
-            u[i] = hc.update(s.position[i], s.velocity[i], bench.q0[i], 0.0, tau_ff=g[i]).command
-        s = sim.advance(u)
-        if k >= pre // 2:
-            wrenches.append(s.wrench)
-            positions.append(s.position)
-    w_tare = np.mean(wrenches, axis=0)
-    t0 = s.time
-    cycle.start(np.mean(positions, axis=0), w_tare)
-    w_est = w_tare if estimate_tare == "mean" else w_first
-    normal = bench.geometry.normal
+    config = SessionConfig(law=cycle.name, gains={}, task=bench.task, effort_limits=tuple(bench.effort),
+                           period=bench.period, schedule=schedule,
+                           hold_gains=tuple((o.kp, o.kd) for o in bench.outer),
+                           hold_positions=tuple(bench.q0), tare_time=TARE_TIME)
+    session = ForceSession(bench.model, config, cycle=cycle)
     steps = int(round(duration / bench.period))
-    cols = {k: np.zeros(steps) for k in ("t", "f_des", "f_true", "f_meas", "command", "tau_des", "tau_est",
-                                         "q", "q_true")}
-    sat = np.zeros(steps, dtype=bool)
-    stopped = np.zeros(steps, dtype=bool)
-    limit = float(bench.effort[j])
-    done, aborted, reason = steps, "", ""
-    for k in range(steps):
-        t = s.time - t0
-        q = s.position
-        tau_est = torque_map(model, q) @ (s.wrench - w_est)  # ft_estimator's tare mode (eqs 2.10-2.11)
-        g = model.gravity_torque(q)
-        f_des = float(schedule(t))
-        out = cycle.step(t, q, s.velocity, s.wrench, tau_est, f_des, g, float(schedule.rate(t)))
-        u = np.zeros(bench.n)
-        u[j] = out.command[0]
-        for i, hc in holds.items():
-            u[i] = hc.update(q[i], s.velocity[i], bench.q0[i], 0.0, tau_ff=g[i]).command
-        stopped[k], reason = out.stopped, out.reason
-        f_true = float(normal @ s.contact_force)
-        for key, val in (("t", t), ("f_des", f_des), ("f_true", f_true), ("f_meas", out.f_meas), ("command", u[j]),
-                         ("tau_des", out.tau_des[0]), ("tau_est", tau_est[j]), ("q", q[j]),
-                         ("q_true", s.true_position[j])):
-            cols[key][k] = val
-        sat[k] = abs(u[j]) >= limit * (1 - 1e-9)
-        if not np.all(np.isfinite(u)):
-            done, aborted = k + 1, "non-finite command"
-            break
-        if abort is not None:
-            why = abort(k, f_true, u[j], s.true_position[j] - bench.q0[j])
-            if why:
-                done, aborted = k + 1, why
-                break
-        s = sim.advance(u)
-    return ForceRun(*(cols[key][:done] for key in ("t", "f_des", "f_true", "f_meas", "command", "tau_des",
-                                                   "tau_est", "q", "q_true")),
-                    sat[:done], stopped[:done], reason, aborted)
-
-
-
-
-
-
-# ------------------------------------------------------------------------------ law factory
-def make_law(bench: Bench, name: str, gains: dict) -> ForceCycle:
-    """The force joint's cycle for law ``name`` (gains keys: :func:`force_control.cycle.make_law`);
-    the implicit laws' Kp, Kd default to the shared outer loop, K_env to the set-up's."""
-    o = bench.outer[bench.setup.joint]
-    return ForceCycle(bench.model, name, gains, bench.task, bench.effort, bench.period,
-                      contact=bench.contact_config(), k_env=bench.setup.k_env, outer=(o.kp, o.kd))
+    step = BenchStep(bench, session, steps, estimate_tare, abort)
+    closed_loop(bench.sim, bench.sim.reset(bench.q0), step, session.tare_samples + steps)
+    return step.record()
 
 
 def divergence(bench: Bench, force_max: float, runaway: float = 0.02):
@@ -278,7 +271,6 @@ STEP_AT = 0.1  # s
 STEP_DURATION = 20.0  # s; final window = the last half (about 10 s)
 LADDER = (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0)  # N
 LADDER_BASE = 5.0  # N
-NOISE_SIGMA = (0.5, 0.5, 0.5, 0.05, 0.05, 0.05)  # N, N·m
 
 
 def force_step(name: str, gains: dict, setup: ForceSetup = ForceSetup(), step: float = STEP,
@@ -291,7 +283,7 @@ def force_step(name: str, gains: dict, setup: ForceSetup = ForceSetup(), step: f
     own = bench is None
     bench = Bench(setup) if own else bench
     try:
-        r = run(bench, make_law(bench, name, gains), StepSchedule(step, t_step), duration,
+        r = run(bench, bench.cycle(name, gains), StepSchedule(step, t_step), duration,
                 abort=divergence(bench, 10 * step), estimate_tare=estimate_tare)
     finally:
         if own:
@@ -309,7 +301,7 @@ LADDER_HOLD = 5.0  # s: the measured second half is >= 3.5 time constants of the
 def ladder_run(bench: Bench, name: str, gains: dict, size: float, base: float = LADDER_BASE,
                hold: float = LADDER_HOLD, holds: int = 8) -> tuple[ForceRun, LadderSchedule]:
     sched = LadderSchedule(size, base=base, ramp=1.0, start=3.0, hold=hold, holds=holds)
-    r = run(bench, make_law(bench, name, gains), sched, sched.duration,
+    r = run(bench, bench.cycle(name, gains), sched, sched.duration,
             abort=divergence(bench, 3 * (base + size) + 20.0))
     return r, sched
 
@@ -371,7 +363,7 @@ def measurement_noise(r: ForceRun, period: float, cutoff: float) -> dict:
     return {"raw_std": float(raw[sel].std()), "filtered_std": float(filt[sel].std())}
 
 
-def force_noise(name: str, gains: dict, sigma=NOISE_SIGMA, seed: int = 1, setup: ForceSetup = ForceSetup(),
+def force_noise(name: str, gains: dict, sigma=DEFAULT_SIGMA, seed: int = 1, setup: ForceSetup = ForceSetup(),
                 **kw) -> dict:
     """Experiment 3: the resolution with base-sensor noise (sigma per axis, seeded), measured on the
     Butterworth-filtered base-sensor estimate (``measured``) and on the true force."""

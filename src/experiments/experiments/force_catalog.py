@@ -28,6 +28,7 @@ import numpy as np
 
 from . import metrics, plots
 from .plan import RunPlan, load_params, merge
+from force_control.contact import DEFAULT_SIGMA
 from .series import read
 
 FORCE_GAINS = "config/controllers/puma550_force.yaml"
@@ -114,7 +115,7 @@ class ForceExperiment:
                                **setup.sim_overrides(geo, names)})
         est = {"robot": robot, "mode": "tare", "remove_gravity": True}
         gains = force_tuning.load(root / self.gains_file)[controller]
-        sigma = [float(s) if s > 0 else d for s, d in zip(setup.noise_sigma, (0.5, 0.5, 0.5, 0.05, 0.05, 0.05))]
+        sigma = [float(s) if s > 0 else d for s, d in zip(setup.noise_sigma, DEFAULT_SIGMA)]
         ctrl = {"robot": robot, "control_period": float(sim_yaml["control_period"]),
                 "command_delay": int(sim_yaml["command_delay"]), "law": controller,
                 "task.joint": names[setup.joint], "task.direction": [float(x) for x in geo.direction],
@@ -299,7 +300,6 @@ class ForceExperiment:
 # lever) below ~10 N, so the ladder reaches 50 N to measure it too
 LADDER = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0)
 RESOLUTION_LAWS = ["implicit_pd", "implicit_torque", "explicit"]
-NOISE = (0.5, 0.5, 0.5, 0.05, 0.05, 0.05)
 
 
 def _ladder_time(sizes, hold, holds, start=3.0) -> float:
@@ -337,7 +337,7 @@ FORCE_EXPERIMENTS = [
                     "resolution read on the base-sensor force estimate through a 2nd-order 2 Hz Butterworth "
                     "filter (Figs 3.21-3.22)",
         kind="resolution", controllers=list(RESOLUTION_LAWS), sizes=LADDER, hold=4.0, holds=4,
-        duration=_ladder_time(LADDER, 4.0, 4), noise_sigma=NOISE, signal="measured",
+        duration=_ladder_time(LADDER, 4.0, 4), noise_sigma=DEFAULT_SIGMA, signal="measured",
         thesis={"source": "ch. 3.5.3, Figs 3.21-3.22 (experiment, real sensor noise filtered by a 2nd-order "
                           "Butterworth): about 1.5 N for PD, about 0.5 N with torque feedback",
                 "controllers": {"implicit_pd": {"resolution": 1.5}, "implicit_torque": {"resolution": 0.5}},

@@ -25,6 +25,7 @@ from experiments import force_bench as fx
 from experiments import force_measures
 from experiments import force_tuning
 from experiments.paths import config_root
+from force_control.contact import DEFAULT_SIGMA
 
 GAINS_FILE = config_root() / "config" / "controllers" / "puma550_force.yaml"
 STEP_LAWS = ("integral", "damping", "pole", "explicit")
@@ -110,7 +111,7 @@ def plot_ladders(gains, setup, path, cases=(("implicit_pd", 10.0, False), ("impl
 
     fig, axes = plt.subplots(len(cases), 1, figsize=(9, 2.4 * len(cases)), sharex=True)
     for ax, (name, size, noisy) in zip(axes, cases):
-        su = replace(setup, noise_sigma=fx.NOISE_SIGMA) if noisy else setup
+        su = replace(setup, noise_sigma=DEFAULT_SIGMA) if noisy else setup
         bench = fx.Bench(su)
         try:
             r, sched = fx.ladder_run(bench, name, gains[name], size)
@@ -179,7 +180,7 @@ def main(argv=None) -> int:
                             "band": force_measures.BAND, "track_tol": force_measures.TRACK_TOL,
                             "distinguish": force_measures.DISTINGUISH, "cutoff_hz": force_measures.CUTOFF,
                             "ladder": list(fx.LADDER), "ladder_base": fx.LADDER_BASE},
-               "noise_sigma": list(fx.NOISE_SIGMA)}
+               "noise_sigma": list(DEFAULT_SIGMA)}
     t0 = time.time()
     if a.what in ("step", "all"):
         results["step"] = run_step(gains, setup, a.jobs, pick(STEP_LAWS))
@@ -187,7 +188,7 @@ def main(argv=None) -> int:
         # not luck: the same with the base-sensor noise of experiment 3, two seeds
         results["step_noise"] = {}
         for seed in (a.seed, a.seed + 1):
-            noisy = replace(setup, noise_sigma=fx.NOISE_SIGMA, seed=seed)
+            noisy = replace(setup, noise_sigma=DEFAULT_SIGMA, seed=seed)
             results["step_noise"][seed] = run_step(gains, noisy, a.jobs, pick(STEP_LAWS))
         # what the explicit law is for: the base sensor's Mz channel 10 % low (coupling 0.9)
         coupling = np.eye(6)
@@ -198,9 +199,9 @@ def main(argv=None) -> int:
         results["resolution"] = run_resolution(gains, setup, a.jobs, laws=pick(RESOLUTION_LAWS))
         plot_ladders(gains, setup, out / "force_resolution.png")
     if a.what in ("noise", "all"):
-        results["noise"] = run_resolution(gains, setup, a.jobs, noise=fx.NOISE_SIGMA, seed=a.seed,
+        results["noise"] = run_resolution(gains, setup, a.jobs, noise=DEFAULT_SIGMA, seed=a.seed,
                                           laws=pick(RESOLUTION_LAWS))
-        results["noise_seed2"] = run_resolution(gains, setup, a.jobs, noise=fx.NOISE_SIGMA, seed=a.seed + 1,
+        results["noise_seed2"] = run_resolution(gains, setup, a.jobs, noise=DEFAULT_SIGMA, seed=a.seed + 1,
                                                 laws=pick(("implicit_torque",)))
     results["wall_time_s"] = time.time() - t0
     with open(out / "results.json", "w") as f:

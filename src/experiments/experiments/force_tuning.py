@@ -43,8 +43,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from force_control.schedules import TrialSchedule
-from experiments.force_bench import (THESIS_POLE, Bench, ForceSetup, divergence,
-                                                 make_law, run)
+from experiments.force_bench import Bench, ForceSetup, divergence, run
+from force_control.cycle import THESIS_POLE
 
 BUDGET = 12  # sweep trials per integral gain (+1 verification), as experiments.tuning
 START = 0.01  # dimensionless g·T of the first trial
@@ -89,7 +89,7 @@ def trial(bench: Bench, law: str, gains: dict) -> tuple[bool, str]:
         why = diverging(k, f_true, 0.0, dq)
         return f"diverged ({why})" if why else ""
 
-    r = run(bench, make_law(bench, law, gains), TRIAL, TRIAL_DURATION, abort=abort)
+    r = run(bench, bench.cycle(law, gains), TRIAL, TRIAL_DURATION, abort=abort)
     return (not r.aborted), r.aborted
 
 

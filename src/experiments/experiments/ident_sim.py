@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from experiments.twin import closed_loop
 from identification.data import Dataset
 
 
@@ -64,6 +65,16 @@ def static_pass(sim, positions: np.ndarray) -> np.ndarray:
     return out
 
 
+#: record key -> Sample attribute of the simulated identification runs
+TRACK_FIELDS = {"t": "time", "q": "position", "v": "velocity", "e": "effort", "w": "wrench", "tq": "true_position",
+                "tv": "true_velocity", "ta": "true_acceleration", "tw": "true_wrench", "tr": "transmitted"}
+
+
+def _append(rec: dict, sample, fields: dict) -> None:
+    for key, attr in fields.items():
+        rec[key].append(getattr(sample, attr))
+
+
 class ComputedTorque:
     """tau = (M(q) + J)(qdd_d + Kp e + Kd de) + h(q, qd_d): tracking on encoder feedback, with the
     simulator's command delay compensated by evaluating the reference where the torque acts."""
@@ -93,17 +104,17 @@ def track(sim, model, ref, duration: float, wn: float = 15.0, start=None) -> Dat
     """
     cfg = sim.config
     q0 = ref(np.array([0.0]))[0][0] if start is None else np.asarray(start, float)
-    s = sim.reset(q0)
     ctl = ComputedTorque(model, cfg.rotor_inertia, cfg.control_period, cfg.command_delay, wn)
     steps = int(round(duration / cfg.control_period))
     rec = {k: [] for k in ("t", "q", "v", "e", "w", "tq", "tv", "ta", "tw", "tr")}
-    for _ in range(steps):
-        tau = ctl(s.time, s.position, s.velocity, ref)
-        s = sim.advance(tau)
-        for key, val in (("t", s.time), ("q", s.position), ("v", s.velocity), ("e", s.effort),
-                         ("w", s.wrench), ("tq", s.true_position), ("tv", s.true_velocity),
-                         ("ta", s.true_acceleration), ("tw", s.true_wrench), ("tr", s.transmitted)):
-            rec[key].append(val)
+
+    def step(k, s):  # the samples after the first are recorded: the run's data starts one period in
+        if k:
+            _append(rec, s, TRACK_FIELDS)
+        return ctl(s.time, s.position, s.velocity, ref)
+
+    last, _ = closed_loop(sim, sim.reset(q0), step, steps)
+    _append(rec, last, TRACK_FIELDS)
     ds = Dataset(np.array(rec["t"]), list(cfg.joint_names), np.array(rec["q"]), np.array(rec["w"]),
                  np.array(rec["v"]), np.array(rec["e"]), source="sim:track")
     for key, name in (("tq", "true_position"), ("tv", "true_velocity"), ("ta", "true_acceleration"),
@@ -126,6 +137,7 @@ def drive_stops(sim, model, poses: np.ndarray, samples_per_stop: int, move_time:
     s = sim.reset(poses[0])
     ctl = ComputedTorque(model, cfg.rotor_inertia, T, cfg.command_delay, wn)
     rec = {k: [] for k in ("t", "q", "v", "e", "w", "tq", "tw")}
+    fields = {k: TRACK_FIELDS[k] for k in rec}
     for k, target in enumerate(poses):
         start = poses[max(k - 1, 0)]
         d = target - start
@@ -138,19 +150,21 @@ def drive_stops(sim, model, poses: np.ndarray, samples_per_stop: int, move_time:
             sdd = (60 * tau - 180 * tau**2 + 120 * tau**3) / move_time**2
             return start + sp[:, None] * d, sd[:, None] * d, sdd[:, None] * d
 
-        steps = (n_move if k else 0) + n_settle + samples_per_stop + cfg.command_delay
-        frozen = None
-        for i in range(steps):
-            if hold == "freeze" and i >= (n_move if k else 0) + n_settle:
-                if frozen is None:
-                    frozen = model.gravity_torque(s.position)
-                tau = frozen
-            else:
-                tau = ctl(s.time, s.position, s.velocity, ref)
-            s = sim.advance(tau)
-            for key, val in (("t", s.time), ("q", s.position), ("v", s.velocity), ("e", s.effort),
-                             ("w", s.wrench), ("tq", s.true_position), ("tw", s.true_wrench)):
-                rec[key].append(val)
+        moving = n_move if k else 0
+        steps = moving + n_settle + samples_per_stop + cfg.command_delay
+        frozen = []
+
+        def step(i, s, ref=ref, moving=moving, frozen=frozen):
+            if i:  # every sample after the segment's first is recorded (the first closed the last segment)
+                _append(rec, s, fields)
+            if hold == "freeze" and i >= moving + n_settle:
+                if not frozen:
+                    frozen.append(model.gravity_torque(s.position))
+                return frozen[0]
+            return ctl(s.time, s.position, s.velocity, ref)
+
+        s, _ = closed_loop(sim, s, step, steps)
+        _append(rec, s, fields)
     ds = Dataset(np.array(rec["t"]), list(cfg.joint_names), np.array(rec["q"]), np.array(rec["w"]),
                  np.array(rec["v"]), np.array(rec["e"]), source="sim:drive_stops")
     ds.extra["true_position"] = np.array(rec["tq"])

@@ -1,46 +1,59 @@
-"""Offline closed loop: the arm_sim simulator and a joint controller, no DDS (tuning, checks, tests).
+"""The one offline closed loop: a simulator and a controller in the nodes' lockstep contract, no DDS.
 
-The loop is the node's lockstep contract without the transport: sample k -> torque estimate from
-sample k -> one command -> ``ArmSimulator.advance`` (which applies it after ``command_delay``
-periods). Gravity feed-forward, when on, is the model's g(q) at the measured positions, for every
-joint and every controller alike.
+:func:`closed_loop` is the contract without the transport: sample k -> one command -> the
+simulator advances one control period (``ArmSimulator.advance`` applies it after ``command_delay``
+periods, as arm_sim does). Every offline run of the rig goes through it: the position twin below
+(tuning trials, the catalog's twins), the force bench (:mod:`experiments.force_bench`) and the
+simulated identification data (:mod:`experiments.ident_sim`); each supplies its controller as a
+callable ``step(k, sample) -> command`` (``None`` ends the run after sample k).
 
-:class:`TareEstimate` is ft_estimator's tare mode with remove_gravity (eqs 2.10-2.11), kept here so
-that joint_controllers needs no ft_estimator: tau_i = -z_i · (M + (O_s - O_i) x F) applied to
-w - w_tare, with O_i, z_i from ArmModel.joint_frames(q) in the sensor frame (O_s = 0); the DDS runs,
-with the ft_estimator node, give the same numbers (tests/basesense/test_experiment_twin.py). The control laws never compute estimates
-(they take tau_est as an input) and the node takes it from the ``estimated_joint_torque`` topic.
-Pass ``estimator=`` to use another one.
+:func:`run` is the position twin, the computation of the graph arm_sim + ft_estimator +
+joint_controller: the trajectory is evaluated at the time the joint_controller node sees (the
+sample's stamp in whole nanoseconds minus the first one's, :func:`basesense_ros.stamps.to_ns`), the
+torque estimate is ft_estimator's own estimator (``tare`` mode with ``remove_gravity``, eqs
+2.10-2.11, tared on the first sample, optionally once more ``retare_after`` s later) fed the stamp
+time the ft_estimator node feeds it, and the gravity feed-forward is the model's g(q) at the
+measured positions for every joint and every controller alike. So a lockstep DDS run and its twin
+are the same computation to the last bit (tests/basesense/test_experiment_twin.py).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
+from basesense_ros.stamps import to_ns
+from ft_estimator import EstimatorConfig, TorqueEstimator
 from joint_controllers.laws import ArmController
 from joint_controllers.trajectories import Trajectory
 
+#: ``step(k, sample) -> command`` (N·m, simulator joint order), or None to end the run after sample k
+Step = Callable[[int, object], "np.ndarray | None"]
 
-class TareEstimate:
-    """tau = A(q)·(w − w_tare), eq 2.10 row by row; ``tare`` stores the wrench at rest."""
 
-    def __init__(self, model):
-        self.model = model
-        self.w_tare = np.zeros(6)
+def closed_loop(sim, sample, step: Step, steps: int):
+    """Run ``step`` for at most ``steps`` samples from ``sample`` (the simulator's current one).
 
-    def torque_map(self, q) -> np.ndarray:
-        """A(q), n x 6: row i = [-(O_s − O_i) x z_i ... ] such that tau_i = -z_i·(M + (O_s − O_i) x F)."""
-        origins, axes = self.model.joint_frames(q)
-        # -z·(M − O x F) = -z·M + z·(O x F) = -z·M + F·(z x O)
-        rows = [np.concatenate([np.cross(z, o), -z]) for o, z in zip(origins, axes)]
-        return np.array(rows)
+    Returns ``(last_sample, answered)``: the simulator's sample after the last command (or the sample
+    whose step ended the run, which is then not advanced) and how many samples were answered.
+    """
+    for k in range(steps):
+        command = step(k, sample)
+        if command is None:
+            return sample, k + 1
+        sample = sim.advance(command)
+    return sample, steps
 
-    def tare(self, wrench) -> None:
-        self.w_tare = np.asarray(wrench, dtype=float).copy()
 
-    def __call__(self, q, wrench) -> np.ndarray:
-        return self.torque_map(q) @ (np.asarray(wrench, dtype=float) - self.w_tare)
+def stamp_seconds(t: float) -> float:
+    """Sim time ``t`` as the nodes see it: the stamp's whole nanoseconds, in seconds."""
+    return to_ns(t) * 1e-9
+
+
+def tare_estimator(model, retare_after: float = 0.0) -> TorqueEstimator:
+    """ft_estimator's estimator as the position experiments run it: ``tare`` mode, ``remove_gravity``."""
+    return TorqueEstimator(model, EstimatorConfig(mode="tare", remove_gravity=True, retare_after=retare_after))
 
 
 @dataclass
@@ -69,53 +82,68 @@ class Record:
         return float(np.sqrt(np.mean(e**2))), float(np.max(np.abs(e)))
 
 
-def run(sim, model, controller: ArmController, trajectory: Trajectory, duration: float,
-        estimator=None, gravity_ff: bool = True, q0=None, abort=None, retare_after: float = 0.0) -> Record:
-    """Run ``duration`` s of closed loop from rest at ``q0`` (default: the sim's initial positions).
+class PositionStep:
+    """One sample of the joint_controller node fed by the ft_estimator node (see :func:`run`),
+    recording what the controller saw and sent next to the ground truth."""
 
-    ``abort(k, sample, outputs)`` may return True to stop early (e.g. a diverging trial).
-    ``retare_after`` (s, 0 = never): the estimator tares again on the first sample that long after the
-    first (ft_estimator's parameter of that name).
-    """
-    cfg = sim.config
-    sample = sim.reset(cfg.initial_positions if q0 is None else q0)
-    controller.reset()
-    needs = controller.needs_estimate
-    if estimator is None and any(needs):
-        estimator = TareEstimate(model)
-    tares = estimator is not None and hasattr(estimator, "tare")
-    if tares:
-        estimator.tare(sample.wrench)
-    retare_at = sample.time + retare_after if tares and retare_after > 0.0 else None
-    steps = int(round(duration / cfg.control_period))
-    n = len(cfg.joint_names)
-    rec = {k: np.zeros((steps, n)) for k in ("q", "q_true", "qd", "command", "tau_des", "tau_est", "transmitted")}
-    sat = np.zeros((steps, n), dtype=bool)
-    t = np.zeros(steps)
-    zeros = np.zeros(n)
-    done = steps
-    for k in range(steps):
-        sp = trajectory.sample(sample.time)
-        if retare_at is not None and sample.time >= retare_at - 1e-9:
-            estimator.tare(sample.wrench)
-            retare_at = None
-        est = estimator(sample.position, sample.wrench) if estimator is not None else None
-        ff = model.gravity_torque(sample.position) if gravity_ff else zeros
-        outs = controller.update(sample.position, sample.velocity, sp.position, sp.velocity,
-                                 tau_est=est, tau_ff=ff, tau_ref=sp.torque)
+    FIELDS = ("q", "q_true", "qd", "command", "tau_des", "tau_est", "transmitted")
+
+    def __init__(self, model, controller: ArmController, trajectory: Trajectory, steps: int,
+                 estimator: TorqueEstimator | None, gravity_ff: bool, abort=None):
+        self.model, self.controller, self.trajectory = model, controller, trajectory
+        self.estimator, self.gravity_ff, self.abort = estimator, gravity_ff, abort
+        n = len(controller.joints)
+        self.rec = {k: np.zeros((steps, n)) for k in self.FIELDS}
+        self.saturated = np.zeros((steps, n), dtype=bool)
+        self.t = np.zeros(steps)
+        self.zeros = np.zeros(n)
+        self.origin: int | None = None  # ns, the first sample's stamp (the nodes' time origin)
+
+    def __call__(self, k: int, sample) -> np.ndarray | None:
+        stamp = to_ns(sample.time)
+        if self.origin is None:
+            self.origin = stamp
+        t_node = (stamp - self.origin) * 1e-9
+        sp = self.trajectory.sample(t_node)
+        est = None
+        if self.estimator is not None:
+            est = self.estimator.output(self.estimator.update(t_node, sample.position, sample.wrench))
+        ff = self.model.gravity_torque(sample.position) if self.gravity_ff else self.zeros
+        outs = self.controller.update(sample.position, sample.velocity, sp.position, sp.velocity,
+                                      tau_est=est, tau_ff=ff, tau_ref=sp.torque)
         command = np.array([o.command for o in outs])
-        t[k] = sample.time
+        rec = self.rec
+        self.t[k] = sample.time
         rec["q"][k], rec["q_true"][k], rec["qd"][k] = sample.position, sample.true_position, sp.position
         rec["command"][k], rec["tau_des"][k] = command, [o.tau_des for o in outs]
         rec["tau_est"][k] = np.nan if est is None else est
         rec["transmitted"][k] = sample.transmitted
-        sat[k] = [o.saturated for o in outs]
+        self.saturated[k] = [o.saturated for o in outs]
         if not np.all(np.isfinite(command)):
-            done = k + 1
-            break
-        if abort is not None and abort(k, sample, outs):
-            done = k + 1
-            break
-        sample = sim.advance(command)
-    return Record(t[:done], *(rec[k][:done] for k in ("q", "q_true", "qd", "command", "tau_des", "tau_est",
-                                                      "transmitted")), sat[:done])
+            return None
+        if self.abort is not None and self.abort(k, sample, outs):
+            return None
+        return command
+
+    def record(self, answered: int) -> Record:
+        return Record(self.t[:answered], *(self.rec[k][:answered] for k in self.FIELDS), self.saturated[:answered])
+
+
+def run(sim, model, controller: ArmController, trajectory: Trajectory, duration: float,
+        estimator: TorqueEstimator | None = None, gravity_ff: bool = True, q0=None, abort=None,
+        retare_after: float = 0.0) -> Record:
+    """``duration`` s of the position twin from rest at ``q0`` (default: the sim's initial positions).
+
+    ``estimator``: the torque estimate of the laws that use one (default :func:`tare_estimator`,
+    what the DDS experiments run); ``retare_after`` (s, 0 = never) is its parameter of that name.
+    ``abort(k, sample, outputs)`` may return True to stop early (e.g. a diverging trial).
+    """
+    cfg = sim.config
+    sample = sim.reset(cfg.initial_positions if q0 is None else q0)
+    controller.reset()
+    if estimator is None and any(controller.needs_estimate):
+        estimator = tare_estimator(model, retare_after)
+    steps = int(round(duration / cfg.control_period))
+    step = PositionStep(model, controller, trajectory, steps, estimator, gravity_ff, abort)
+    _, answered = closed_loop(sim, sample, step, steps)
+    return step.record(answered)

@@ -21,20 +21,6 @@ from experiments.paths import config_root
 
 
 
-class StampTime:
-    """The trajectory at the time the joint_controller node sees: the sample's stamp (whole
-    nanoseconds, basesense_ros.messages.to_time) minus the first one's, not the sim's float time.
-    The two differ in the last bit on about a quarter of the samples; stick-slip amplified that into
-    differences of up to 6 % between the Titan DDS runs and their twins (0.1-6 %, 2026-12-17; bit-
-    identical with this). The PUMA runs were bit-identical either way."""
-
-    def __init__(self, trajectory):
-        self.trajectory = trajectory
-
-    def sample(self, t: float):
-        return self.trajectory.sample(int(round(t * 1e9)) * 1e-9)
-
-
 def experiment(name: str, gains_file: str | None = None, sim: dict | None = None):
     """Catalog experiment ``name``, optionally with another gains file and more arm_sim overrides."""
     from experiments.catalog import CATALOG
@@ -51,7 +37,7 @@ def offline(name: str, controller: str, duration: float | None = None, gains_fil
     from experiments import metrics
     from experiments.plan import write_params
     from experiments.catalog import TorqueExperiment
-    from experiments import twin as harness
+    from experiments import twin
     from joint_controllers.config import joint_configs, offline_values, trajectory_spec
     from joint_controllers.laws import ArmController
     from joint_controllers.trajectories import build
@@ -68,8 +54,8 @@ def offline(name: str, controller: str, duration: float | None = None, gains_fil
     names = model.joint_names
     sim_ = ArmSimulator(cfg)
     base = sim_.reset(cfg.initial_positions).position  # the node's trajectory starts at the first sample
-    traj = StampTime(build(trajectory_spec(values), base, names, model))
-    rec = harness.run(sim_, model, ArmController(joint_configs(values, model)), traj,
+    traj = build(trajectory_spec(values), base, names, model)
+    rec = twin.run(sim_, model, ArmController(joint_configs(values, model)), traj,
                       duration or exp.duration, gravity_ff=bool(values["gravity_feedforward"]),
                       retare_after=float(plan.params["ft_estimator"].get("retare_after", 0.0)))
     out = {"wall_s": time.time() - t0, "cpu_s": time.process_time() - c0, "samples": int(rec.t.size)}

@@ -39,6 +39,8 @@ import numpy as np
 STATIC_MODES = ("tare", "model", "model_tare")
 SOLVES = ("auto", "force", "wrench", "normal")
 # Weights default to the ratio of the suggested base-sensor noise (0.5 N, 0.05 N·m); only ratios matter.
+#: N, N·m: per-axis noise of the base sensor the project simulates (the thesis' sensor level); the
+#: default weights of the fit and the noise of the force-noise experiments
 DEFAULT_SIGMA = (0.5, 0.5, 0.5, 0.05, 0.05, 0.05)
 
 

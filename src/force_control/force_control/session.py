@@ -35,13 +35,38 @@ from force_control.safety import SafetyLimits
 from joint_controllers.laws import Gains, JointConfig, JointController
 
 
+class TareWindow:
+    """The tare of the force task (thesis ch. 2.2.3, "beginning in contact" ch. 3.4.2): the mean
+    wrench and joint positions over samples P/2+1 .. P of a tare phase of P samples (the second half,
+    after the start transient; a real tare averages the sensor)."""
 
+    def __init__(self, tare_samples: int):
+        self.tare_samples = int(tare_samples)
+        self.wrenches: list[np.ndarray] = []
+        self.positions: list[np.ndarray] = []
 
+    def add(self, k: int, q, wrench) -> None:
+        """Offer sample k (0-based) of the session; kept when it lies in the averaging window."""
+        if self.tare_samples // 2 < k <= self.tare_samples:
+            self.wrenches.append(np.array(wrench, dtype=float))
+            self.positions.append(np.array(q, dtype=float))
 
+    @property
+    def wrench(self) -> np.ndarray:
+        """N, N·m: the mean wrench of the window."""
+        return np.mean(self.wrenches, axis=0)
+
+    @property
+    def position(self) -> np.ndarray:
+        """rad: the mean joint positions of the window."""
+        return np.mean(self.positions, axis=0)
 
 
 @dataclass(frozen=True)
 class SessionConfig:
+    """Everything one force task needs (the force_controller node builds it from its parameters,
+    :func:`force_control.config.session_config`); forces N, torques N·m, positions rad, times s."""
+
     law: str  # a name of force_cycle.FORCE_LAWS
     gains: dict  # the law's gains (force_cycle.make_law keys)
     task: ForceTask
@@ -64,6 +89,8 @@ class SessionConfig:
 
 @dataclass(frozen=True)
 class SessionOutput:
+    """What one sample gives: the command of every joint and the state of the force task."""
+
     command: np.ndarray  # N·m, all n joints (URDF order)
     phase: str  # "tare" or "force"
     t: float  # s since the end of the tare (negative during the tare)
@@ -76,9 +103,12 @@ class SessionOutput:
 
 
 class ForceSession:
-    """Per-sample force task (module docstring). ``step`` once per joint_states sample."""
+    """Per-sample force task (module docstring). ``step`` once per joint_states sample.
 
-    def __init__(self, model, config: SessionConfig):
+    ``cycle``: a ready :class:`~force_control.cycle.ForceCycle` to run instead of the one
+    ``config.law`` / ``config.gains`` describe (a custom law under test)."""
+
+    def __init__(self, model, config: SessionConfig, cycle: ForceCycle | None = None):
         self.model = model
         self.config = config
         n = model.nq
@@ -87,9 +117,9 @@ class ForceSession:
         if config.hold_positions is not None and len(config.hold_positions) != n:
             raise ValueError(f"hold_positions needs {n} values, got {len(config.hold_positions)}")
         self.task_joints = list(config.task.joints)
-        self.cycle = ForceCycle(model, config.law, config.gains, config.task, config.effort_limits, config.period,
-                                contact=config.contact, limits=config.limits, k_env=config.k_env,
-                                outer=config.outer)
+        self.cycle = cycle if cycle is not None else ForceCycle(
+            model, config.law, config.gains, config.task, config.effort_limits, config.period,
+            contact=config.contact, limits=config.limits, k_env=config.k_env, outer=config.outer)
         self.tare_samples = int(round(config.tare_time / config.period))
         self.holds = {j: JointController(JointConfig("pd", Gains(kp=kp, kd=kd), config.period,
                                                      float(config.effort_limits[j]), name=model.joint_names[j]))
@@ -100,8 +130,7 @@ class ForceSession:
         """Back to the first sample (a time-source restart): tare again."""
         self.k = 0
         self.hold_at = None if self.config.hold_positions is None else np.asarray(self.config.hold_positions, float)
-        self._wrenches: list[np.ndarray] = []
-        self._positions: list[np.ndarray] = []
+        self.tare = TareWindow(self.tare_samples)
         for hc in self.holds.values():
             hc.reset()
         self.started = False
@@ -126,6 +155,9 @@ class ForceSession:
             self.cycle.supervisor.limits = limits
 
     def step(self, q, qdot, wrench, tau_est) -> SessionOutput:
+        """One sample: positions q (rad) and velocities qdot (rad/s), all joints in URDF order; the raw
+        base wrench (N, N·m, sensor frame) for the contact estimate; tau_est (N·m, all joints) the
+        base-sensor torque estimate (ft_estimator tare mode with remove_gravity)."""
         q = np.asarray(q, dtype=float)
         qdot = np.asarray(qdot, dtype=float)
         wrench = np.asarray(wrench, dtype=float)
@@ -135,9 +167,7 @@ class ForceSession:
         g = self.model.gravity_torque(q) if self.config.gravity_feedforward else np.zeros(n)
         k, pre = self.k, self.tare_samples
         self.k += 1
-        if pre // 2 < k <= pre:
-            self._wrenches.append(wrench.copy())
-            self._positions.append(q.copy())
+        self.tare.add(k, q, wrench)
         u = np.zeros(n)
         for i, hc in self.holds.items():
             u[i] = hc.update(q[i], qdot[i], self.hold_at[i], 0.0, tau_ff=g[i]).command
@@ -147,7 +177,7 @@ class ForceSession:
             return SessionOutput(u, "tare", (k - pre) * self.config.period, math.nan, math.nan,
                                  np.full(nt, math.nan), False, "", np.zeros(nt, dtype=bool))
         if k == pre:
-            self.cycle.start(np.mean(self._positions, axis=0), np.mean(self._wrenches, axis=0))
+            self.cycle.start(self.tare.position, self.tare.wrench)
             self.started = True
         t = (k - pre) * self.config.period
         f_des = float(self.schedule(t))
