@@ -11,7 +11,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=['setuptools', 'PyYAML', 'rosbags', 'mcap'],
+    install_requires=['setuptools', 'numpy', 'PyYAML', 'rosbags', 'mcap'],
     zip_safe=True,
     license="Apache-2.0",
     entry_points={"console_scripts": ["basesense = basesense.cli:main"]},

@@ -11,7 +11,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=['setuptools', 'numpy', 'PyYAML'],
+    install_requires=['setuptools', 'numpy', 'PyYAML', 'pin', 'scipy'],
     zip_safe=True,
     license="Apache-2.0",
     entry_points={"console_scripts": ["ft_estimator = ft_estimator.node:main"]},
