@@ -18,6 +18,7 @@ import numpy as np
 from experiments.tuning import EXPERIMENTS as TUNING
 
 from . import metrics, plots
+from .force_catalog import FORCE_EXPERIMENTS
 from .plan import RunPlan, load_params, merge
 from .series import read
 
@@ -363,7 +364,5 @@ CATALOG: dict[str, TrackingExperiment] = {
                          ("rms_improvement_torque_pd_payload", "improvement", "pi_payload", "torque_pd_payload")]),
     ]
 }
-
-from .force_catalog import FORCE_EXPERIMENTS  # noqa: E402  (issue 6: force control, thesis ch. 3)
 
 CATALOG.update({e.name: e for e in FORCE_EXPERIMENTS})

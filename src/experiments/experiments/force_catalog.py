@@ -1,4 +1,4 @@
-"""The force-control experiments of ``basesense experiment`` (thesis ch. 3, issue 6): ``force-step``,
+"""The force-control experiments of ``basesense experiment`` (thesis ch. 3): ``force-step``,
 ``force-resolution`` and ``force-noise``, over DDS in lockstep with the ``force_controller`` node.
 
 Set-up (the offline bench's, :mod:`experiments.force_bench`): PUMA 550 joint 1 presses
@@ -316,7 +316,7 @@ FORCE_EXPERIMENTS = [
         thesis={"source": "Figs 3.7-3.9 (simulation; no table): pure integral stable but oscillating; damping "
                           "reduces the oscillation; the dominant pole (a = 1.43 rad/s) is well damped with the "
                           "rise time of its time constant (10-90 % of a/(s+a): ln 9 / a = 1.54 s). Targets "
-                          "(issue 6): pole overshoot < 10 %, no sustained oscillation; explicit steady-state "
+                          "(ours): pole overshoot < 10 %, no sustained oscillation; explicit steady-state "
                           "error < 1 %",
                 "controllers": {"integral": {"oscillates": 1}, "pole": {"oscillates": 0, "rise_time": 1.54}}}),
     ForceExperiment(
@@ -327,7 +327,7 @@ FORCE_EXPERIMENTS = [
         kind="resolution", controllers=list(RESOLUTION_LAWS), sizes=LADDER, hold=4.0, holds=4,
         duration=_ladder_time(LADDER, 4.0, 4),
         thesis={"source": "ch. 3.5.2, Figs 3.15-3.17 (simulation): about 2 N for PD, about 0.1 N with torque "
-                          "feedback. Target (issue 6): with torque feedback <= 0.1 N and >= 10 times finer than PD",
+                          "feedback. Target: with torque feedback <= 0.1 N and >= 10 times finer than PD",
                 "controllers": {"implicit_pd": {"resolution": 2.0}, "implicit_torque": {"resolution": 0.1}},
                 "comparisons": {"pd_over_torque_feedback": 20.0}},
         comparisons=[("pd_over_torque_feedback", "ratio", "implicit_pd", "implicit_torque")]),
