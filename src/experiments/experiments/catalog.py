@@ -29,7 +29,7 @@ FIELDS = ("desired", "actual", "error", "command", "tau_des", "tau_est")
 
 def in_duration(stamps: np.ndarray, duration: float) -> np.ndarray:
     """The samples of a run of ``duration`` s: the first round(duration / T) control periods,
-    t = 0, T, ..., as the offline harness runs them (T from the stamps)."""
+    t = 0, T, ..., as the offline twin (:mod:`experiments.twin`) runs them (T from the stamps)."""
     if stamps.size < 2:
         return np.ones(stamps.shape, dtype=bool)
     period = float(np.median(np.diff(stamps)))
@@ -45,6 +45,10 @@ def controller_state(series, joint_order: list[str], joint: str, field_name: str
 
 @dataclass
 class TrackingExperiment:
+    """One position experiment of ``basesense experiment`` (thesis ch. 2, module docstring): the controllers
+    compared, their gains file and per-controller overrides, the trajectory, the sim time (s), the joints
+    measured, the arm_sim and ft_estimator settings, the thesis' numbers and the comparisons to report."""
+
     name: str
     description: str
     robot: str
@@ -70,6 +74,9 @@ class TrackingExperiment:
         return int(np.searchsorted(np.asarray(t), self.measure_from - 1e-9))
 
     def plan(self, controller: str, robot: str, seed: int, root: Path) -> RunPlan:
+        """The RunPlan of ``controller``: arm_sim (lockstep, ``seed``, the experiment's and the controller's
+        overrides), ft_estimator and joint_controller (the gains file section plus the trajectory and the
+        controller's overrides), all read from the checkout at ``root``."""
         variant = dict(self.laws[controller])
         sim = merge(load_params(root / "config" / f"{robot}.yaml", "arm_sim"),
                     {"mode": "lockstep", "autostart": False, "seed": seed, **self.sim, **variant.pop("arm_sim", {})})
@@ -99,6 +106,10 @@ class TrackingExperiment:
         return out
 
     def analyse(self, run_dir: Path, runs: dict) -> dict:
+        """results.json's experiment part from the recorded runs: per controller the tracking error desired − true
+        position (deg, and through the encoder), the radial and path errors (mm) for circles, the plots and the
+        comparisons. ``runs``: controller -> {"bag": rosbag2 folder, "params_files": [...]}, both relative to
+        ``run_dir``."""
         series = {ctrl: self._series(run_dir, run) for ctrl, run in runs.items()}
         controllers, plot_files = {}, []
         for ctrl, s in series.items():
@@ -187,6 +198,9 @@ class TorqueExperiment(TrackingExperiment):
         return out
 
     def analyse(self, run_dir: Path, runs: dict) -> dict:
+        """results.json's experiment part from the recorded runs: per controller the torque tracking error desired −
+        transmitted (N·m), a torque plot and the comparisons. ``runs``: controller -> {"bag": rosbag2 folder,
+        "params_files": [...]}, both relative to ``run_dir``."""
         series = {ctrl: self._series(run_dir, run) for ctrl, run in runs.items()}
         controllers, plot_files = {}, []
         for ctrl, s in series.items():
@@ -350,7 +364,7 @@ CATALOG: dict[str, TrackingExperiment] = {
             # "initial control switching (at time = 0)"); here every loop starts from rest with the unloaded
             # gravity feed-forward and takes the load up during the hold, which is left out of the measures;
             # the estimator tares again half-way through the hold, at rest with the load taken up (ch.
-            # 2.2.3: "the wrench measured at rest just before motion")
+            # 2.2.3: "the static wrench measured by the base sensor immediately before motion")
             estimator={"mode": "tare", "remove_gravity": True, "retare_after": PAYLOAD_HOLD / 2},
             duration=PAYLOAD_HOLD + 20.0, measure_from=PAYLOAD_HOLD, joints=["joint_3"],
             thesis={"source": "Fig 2.23 (experiment; no table: PI degrades with the payload, the base-sensor "

@@ -1,11 +1,11 @@
-"""Offline force-control experiments of thesis ch. 3 (no DDS): the bench, the closed loop, the
-controllers under test and the three experiments. The measures themselves are in
+"""Offline force-control experiments of thesis ch. 3 (no DDS): the bench, the closed loop (the
+force_controller node's session) and the three experiments. The measures themselves are in
 :mod:`experiments.force_measures` (so the same definitions run on DDS recordings).
 
 Set-up (thesis ch. 3.3-3.4.2). PUMA 550 joint 1 presses the eq 3.1 surface (K_env = 50 kN/m,
 b_env = 100 N·s/m) with the tool0 origin, from the thesis' force configuration theta = (0, 0, 90°,
 0, 0). In our URDF convention that pose folds the forearm back over the upper arm (forearm along +x
-at theta3 = +90°): tool0 sits at (0.0575, 0.1455, 0.861) m, 0.157 m from the joint-1 axis. The
+at theta3 = +90°): tool0 sits at (0.0575, 0.1455, 0.861) m, 0.156 m from the joint-1 axis. The
 surface is the vertical plane through tool0 at q0 whose normal is minus the tool's direction of
 motion for positive theta1 (d = J_1 / |J_1|, J_1 the joint-1 column of the linear Jacobian): a
 positive joint-1 torque presses tool0 straight into it, and the contact force (horizontal) loads no
@@ -13,12 +13,15 @@ other joint (the columns of joints 2-5 are orthogonal to d at q0). The run start
 the surface with zero force ("beginning in contact"). Joints 2-5 are held by PD + gravity
 feed-forward with the shared outer-loop rule (:mod:`joint_controllers.outer_loop`).
 
-Per control period (8 ms, the simulator's one-period command delay, 1 kHz physics): sample k ->
-torque estimate tau_est = A(q)(w - w_tare) (tare mode of eqs 2.10-2.11, w_tare the wrench of the
-first sample, at rest before any force; A from ft_estimator.torque_map) and the contact force
-estimate (ContactEstimator, ``model_tare`` / ``normal``) -> the law under test for joint 1, PD for
-joints 2-5 -> ``ArmSimulator.advance``. The ground-truth contact force along the normal is recorded
-next to the estimate.
+Per control period (8 ms, the simulator's one-period command delay, 1 kHz physics), through
+:func:`experiments.twin.closed_loop`: sample k -> torque estimate tau_est = A(q)(w - w_tare) (tare
+mode of eqs 2.10-2.11, :func:`ft_estimator.modes.tare_torques`, A from ft_estimator.torque_map;
+w_tare the tare's mean wrench or the first sample's, ``estimate_tare`` of :func:`run`) -> the
+force_controller node's :class:`~force_control.session.ForceSession`: the tare phase, then the
+contact force estimate (ContactEstimator, ``model_tare`` / ``normal``) -> the law under test for
+joint 1 -> the optional safety supervisor, PD + gravity feed-forward for joints 2-5 ->
+``ArmSimulator.advance``. The ground-truth contact force along the normal is recorded next to the
+estimate.
 """
 from __future__ import annotations
 
@@ -48,6 +51,11 @@ LAWS = FORCE_LAWS
 # ------------------------------------------------------------------------------------ bench
 @dataclass(frozen=True)
 class ForceSetup:
+    """One force set-up (module docstring): the arm_sim params file, the start configuration q0 (rad), the force
+    joint (index) and contact frame, the surface stiffness K_env (N/m) and damping b_env (N·s/m, eq 3.1),
+    base-sensor noise sigma per axis (N, N·m) and seed, control period (s), physics rate (Hz), joints with
+    friction switched off and any other arm_sim parameter."""
+
     params_file: str = field(default_factory=lambda: str(config_file("puma550.yaml")))
     q0: tuple[float, ...] = THESIS_Q0
     joint: int = 0
@@ -62,6 +70,9 @@ class ForceSetup:
     extra: tuple[tuple[str, object], ...] = ()  # any other arm_sim parameter (e.g. sensor.coupling)
 
     def sim_overrides(self, geometry: "Geometry", joint_names) -> dict:
+        """The arm_sim parameter overrides of this set-up: start configuration, the eq 3.1 surface at ``geometry``
+        (point, normal, stiffness, damping), sensor noise and seed, rates, and the friction switched off on
+        ``frictionless`` joints (``joint_names``: URDF order)."""
         off = {f"friction.{joint_names[j]}.model": "none" for j in self.frictionless}
         off.update(dict(self.extra))
         return {**off, "initial_positions": list(self.q0), "surface.enabled": True,
@@ -74,6 +85,10 @@ class ForceSetup:
 
 @dataclass(frozen=True)
 class Geometry:
+    """The contact geometry at q0: the surface point (tool0, m, sensor frame), the surface normal towards the arm,
+    the push direction d = −normal (unit vectors, sensor frame) and the lever r = d . J_joint (m: contact force
+    per N·m of force-joint torque is 1/r)."""
+
     point: np.ndarray  # surface point = tool0 at q0 (m, sensor frame)
     normal: np.ndarray  # surface normal towards the arm
     direction: np.ndarray  # the arm pushes along this (= -normal)
@@ -81,6 +96,8 @@ class Geometry:
 
 
 def geometry(model, setup: ForceSetup) -> Geometry:
+    """The surface through tool0 at q0 whose normal is minus the force joint's Jacobian column direction (module
+    docstring), so a positive joint torque presses straight into it."""
     q0 = np.asarray(setup.q0, dtype=float)
     point = model.frame_placement(q0, setup.frame).translation.copy()
     J = model.frame_jacobian(q0, setup.frame)[:3]
@@ -112,6 +129,7 @@ class Bench:
                       for j in range(self.n)]
 
     def close(self) -> None:
+        """Close the simulator (PyBullet client)."""
         self.sim.close()
 
     def joint_stiffness(self) -> np.ndarray:
@@ -119,6 +137,8 @@ class Bench:
         return np.array([o.kp for o in self.outer])
 
     def contact_inertia(self) -> float:
+        """J_eff = M_jj(q0) + rotor inertia of the force joint (kg·m²), the inertia of the contact mode
+        (force_tuning's damping rule)."""
         return effective_inertia(self.model, self.q0, self.setup.joint)
 
     def cycle(self, law: str, gains: dict) -> ForceCycle:
@@ -155,6 +175,7 @@ class ForceRun:
     aborted: str = ""  # why the run ended early ("" = full length)
 
     def as_dict(self) -> dict:
+        """The per-sample arrays as lists (plain JSON values)."""
         return {k: getattr(self, k).tolist() for k in ("t", "f_des", "f_true", "f_meas", "command", "tau_des",
                                                        "tau_est", "q", "q_true")}
 
@@ -213,6 +234,7 @@ class BenchStep:
         return u
 
     def record(self) -> ForceRun:
+        """The ForceRun of the force-task samples answered (the tare phase is not recorded)."""
         d = self.done
         return ForceRun(*(self.cols[key][:d] for key in self.FIELDS), self.saturated[:d], self.stopped[:d],
                         self.reason, self.aborted)
@@ -222,8 +244,9 @@ def run(bench: Bench, cycle: ForceCycle, schedule, duration: float, supervisor: 
         abort=None, estimate_tare: str = "mean") -> ForceRun:
     """``duration`` s of closed loop from rest at q0 touching the surface.
 
-    First ``TARE_TIME`` s with every joint held (the tare: mean wrench and position over its second
-    half, as a real tare averages the sensor); then ``cycle`` runs the force joint
+    First ``TARE_TIME`` s of tare phase (the force joint on its gravity feed-forward alone, the others
+    held by PD; the tare: mean wrench and position over its second half, as a real tare averages the
+    sensor); then ``cycle`` runs the force joint
     (:class:`ForceCycle`: contact estimate, law, optional supervisor) while joints 2-5 hold q0 with
     PD + gravity feed-forward: the force_controller node's session, sample by sample. Times in the
     record (and the schedule's t) count from the end of the tare. ``abort(k, f_true, command, dq)``
@@ -300,6 +323,9 @@ LADDER_HOLD = 5.0  # s: the measured second half is >= 3.5 time constants of the
 
 def ladder_run(bench: Bench, name: str, gains: dict, size: float, base: float = LADDER_BASE,
                hold: float = LADDER_HOLD, holds: int = 8) -> tuple[ForceRun, LadderSchedule]:
+    """One resolution ladder of ``size`` N about ``base`` N (LadderSchedule: ramp 1 s, start 3 s, ``holds`` holds of
+    ``hold`` s) under law ``name``; aborted on divergence (contact force above 3·(base + size) + 20 N, saturation
+    or runaway). Returns the run and its schedule."""
     sched = LadderSchedule(size, base=base, ramp=1.0, start=3.0, hold=hold, holds=holds)
     r = run(bench, bench.cycle(name, gains), sched, sched.duration,
             abort=divergence(bench, 3 * (base + size) + 20.0))

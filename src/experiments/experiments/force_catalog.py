@@ -58,10 +58,15 @@ NOT_RUN = _NotRun()
 
 @dataclass
 class ForceExperiment:
+    """One force experiment of ``basesense experiment`` (module docstring): the laws run (one DDS run each), the task
+    duration after the tare (s), the step (N, s) or the resolution staircase (sizes N smallest first, base N, hold
+    s, holds, ramp s, start s), the base-sensor noise (N, N·m), the measurement filter cut-off (Hz), the headline
+    signal and the thesis' numbers to compare with."""
+
     name: str
     description: str
     kind: str  # "step" or "resolution"
-    controllers: list[str]  # force laws (force_cycle.FORCE_LAWS), one run each
+    controllers: list[str]  # force laws (force_control.cycle.FORCE_LAWS), one run each
     duration: float  # s of force task after the tare (step: the run; resolution: at most the staircase)
     robot: str = "puma550"
     gains_file: str = FORCE_GAINS
@@ -82,12 +87,16 @@ class ForceExperiment:
 
     # ---------------------------------------------------------------- set-up
     def setup(self, seed: int, root: Path):
+        """The offline bench's ForceSetup for this experiment (the checkout's robot params file under ``root``, this
+        experiment's noise, ``seed``)."""
         from experiments import force_bench as fx
 
         return fx.ForceSetup(params_file=str(root / "config" / f"{self.robot}.yaml"),
                              noise_sigma=tuple(float(s) for s in self.noise_sigma), seed=int(seed))
 
     def staircase(self):
+        """The StaircaseSchedule of the resolution experiment: the sizes whose ladders fit in ``duration``, smallest
+        first; ValueError if not even one fits."""
         from force_control.schedules import StaircaseSchedule
 
         sched = StaircaseSchedule(tuple(self.sizes), self.base, self.ramp, self.start, self.hold, self.holds)
@@ -98,9 +107,14 @@ class ForceExperiment:
         return StaircaseSchedule(tuple(fit), self.base, self.ramp, self.start, self.hold, self.holds)
 
     def task_time(self) -> float:
+        """Force-task time of one run after the tare (s): ``duration`` for a step, the staircase's duration for a
+        resolution experiment."""
         return self.duration if self.kind == "step" else self.staircase().duration
 
     def plan(self, controller: str, robot: str, seed: int, root: Path) -> RunPlan:
+        """The RunPlan of law ``controller``: arm_sim in lockstep with the surface of the bench's geometry,
+        ft_estimator in tare mode with remove_gravity, force_controller with the gains file's section of that law,
+        the schedule and the safety limits; the sim time is the tare plus the task time."""
         from arm_description import urdf_path
         from arm_description.model import ArmModel
         from experiments import force_bench as fx
@@ -155,6 +169,10 @@ class ForceExperiment:
                 "command": col("command"), "stopped": col("stopped") > 0, "samples": int(samples)}
 
     def analyse(self, run_dir: Path, runs: dict) -> dict:
+        """results.json's experiment part from the recorded runs: per law the measures of
+        :mod:`experiments.force_measures` (on the true contact force and on the controller's estimate), the plots,
+        the comparisons and the parameters. ``runs``: controller -> {"bag": rosbag2 folder, "params_files":
+        [...]}, both relative to ``run_dir``."""
         from arm_description import urdf_path
         from arm_description.model import ArmModel
         from experiments import force_bench as fx
@@ -296,8 +314,9 @@ class ForceExperiment:
         return m, {"ladders": out, "resolution": {k: _num(v) for k, v in res.items()}}
 
 
-# N, smallest first: PD without torque feedback sticks (true stiction 5 N·m = 32 N at the 0.156 m
-# lever) below ~10 N, so the ladder reaches 50 N to measure it too
+# N, smallest first: PD without torque feedback sticks (joint-1 static friction F(0) = 6.8 N·m, eq 2.12,
+# is 44 N at the 0.156 m lever; its Coulomb part 5.05 N·m is 32 N) below ~10 N, so the ladder reaches
+# 50 N to measure it too
 LADDER = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0)
 RESOLUTION_LAWS = ["implicit_pd", "implicit_torque", "explicit"]
 

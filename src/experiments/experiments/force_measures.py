@@ -1,7 +1,8 @@
 """The measures of the force experiments, on plain time series (offline runs or DDS recordings).
 
 Every function takes sample times t (s) and a force signal f (N) as arrays; nothing here knows
-where they came from, so the lead can apply the same definitions to a bag.
+where they came from, so the DDS experiments (:mod:`experiments.force_catalog`) apply the same
+definitions to a bag.
 
 Step response (thesis Figs 3.7-3.9), for a step from f0 to f1 at t_step, run ending at t_end, and a
 final window of length ``window`` (default: the last half of the time after the step):
@@ -76,6 +77,10 @@ def band_alternations(e, band: float) -> int:
 
 @dataclass(frozen=True)
 class StepMetrics:
+    """The step-response measures of one force signal (module docstring): target f1 and step Δ (N), overshoot (%),
+    rise and settling times (s, inf = never), steady-state error (% of Δ), final-window mean (N), oscillation
+    flag, alternations, peak-to-peak and std (N) and the final window (s, s)."""
+
     target: float
     step: float
     overshoot_pct: float
@@ -90,10 +95,13 @@ class StepMetrics:
     window: tuple[float, float]
 
     def as_dict(self) -> dict:
+        """The measures as plain values (non-finite floats as strings, for JSON)."""
         return {k: (v if not isinstance(v, float) or math.isfinite(v) else str(v)) for k, v in asdict(self).items()}
 
 
 def step_metrics(t, f, f1: float, t_step: float, f0: float = 0.0, window: float | None = None) -> StepMetrics:
+    """Step-response measures of force ``f`` (N) at times ``t`` (s) for a step from ``f0`` to ``f1`` at ``t_step``
+    (module docstring); ``window``: final window length (s), default the last half of the time after the step."""
     t = np.asarray(t, dtype=float)
     f = np.asarray(f, dtype=float)
     delta = f1 - f0
@@ -130,6 +138,10 @@ def step_metrics(t, f, f1: float, t_step: float, f0: float = 0.0, window: float 
 
 @dataclass(frozen=True)
 class LadderResult:
+    """The resolution measure of one ladder (module docstring): per hold the commanded level, mean m_k and std σ_k of
+    the filtered force (N); the increments Δ_k and commanded c_k (N); the tracking error in % of the size and
+    mean|Δ|/RMS(σ), and the two verdicts."""
+
     size: float
     levels: list[float]  # commanded level of every hold
     means: list[float]  # m_k
@@ -143,9 +155,11 @@ class LadderResult:
 
     @property
     def resolved(self) -> bool:
+        """Tracked within 20 % and distinguishable from the noise: the size is resolved."""
         return self.tracked and self.distinguishable
 
     def as_dict(self) -> dict:
+        """The result as plain values with ``resolved`` (non-finite floats as strings)."""
         d = asdict(self)
         d["resolved"] = self.resolved
         return {k: (v if not isinstance(v, float) or math.isfinite(v) else str(v)) for k, v in d.items()}

@@ -54,18 +54,24 @@ def _resolution_job(args):
 
 
 def run_step(gains, setup, jobs, laws=STEP_LAWS):
+    """The step experiment (:func:`experiments.force_bench.force_step`) of each law in ``laws``, in ``jobs``
+    processes; law -> result (the run's time series as lists)."""
     with ProcessPoolExecutor(jobs) as pool:
         res = list(pool.map(_step_job, [(n, gains[n], setup) for n in laws]))
     return {r["law"]: r for r in res}
 
 
 def run_resolution(gains, setup, jobs, noise=None, seed=1, laws=RESOLUTION_LAWS):
+    """The resolution experiment of each law in ``laws`` in ``jobs`` processes, with base-sensor noise ``noise``
+    (sigma per axis, N and N·m; None = none) and ``seed``; law -> result."""
     with ProcessPoolExecutor(jobs) as pool:
         res = list(pool.map(_resolution_job, [(n, gains[n], setup, noise, seed) for n in laws]))
     return {r["law"]: r for r in res}
 
 
 def plot_steps(results, path):
+    """One panel per law of :func:`run_step`'s results: the true contact force against F_des (N), titled with the
+    gains, overshoot and steady-state error; written to ``path`` (PNG)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -134,6 +140,7 @@ def plot_ladders(gains, setup, path, cases=(("implicit_pd", 10.0, False), ("impl
 
 
 def summary_lines(results: dict) -> list[str]:
+    """One printable line per law and experiment of ``results`` (step metrics, resolutions and the estimate's noise)."""
     lines = []
     for name, r in results.get("step", {}).items():
         lines.append(_step_line("step", name, r))
@@ -153,6 +160,7 @@ def summary_lines(results: dict) -> list[str]:
 
 
 def main(argv=None) -> int:
+    """The command line of the module docstring; returns the exit status."""
     p = argparse.ArgumentParser(prog="python -m experiments.force_report", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("what", choices=("tune", "step", "resolution", "noise", "all"))

@@ -1,4 +1,4 @@
-"""Fair, automated tuning of the force laws (experiment protocol items 1-4), offline, no ROS.
+"""Fair, automated tuning of the force laws (one documented rule for every law), offline, no ROS.
 
 The rule, the same for every law:
 
@@ -13,9 +13,9 @@ The rule, the same for every law:
    - the explicit law's blend frequency omega_b = a: the loop answers to the measured contact force
      on the time scale of the commanded response and to the joint torque above it.
 2. Each law's integral gain (K_int of the torque loops, in 1/s; the explicit law's is its own) is
-   set at 75 % of its instability limit, found by the sweep of :mod:`experiments.tuning` (the
-   position controllers' procedure, so every controller of the project is tuned alike), with the
-   same budget for every law: start at the dimensionless gain g·T = 0.01, multiply by 4 until a
+   set at 75 % of its instability limit, found by a sweep with the procedure of :mod:`experiments.tuning`
+   (the position controllers', so every controller of the project is tuned alike; :func:`sweep` here),
+   with the same budget for every law: start at the dimensionless gain g·T = 0.01, multiply by 4 until a
    trial is unstable (divide by 4 while the first is), then bisect geometrically between the highest
    stable and the lowest unstable value for the rest of the ``BUDGET`` trials; limit = the lowest
    unstable value, tuned = 0.75·limit, and one more trial verifies the tuned value is stable.
@@ -57,6 +57,10 @@ TRIAL_FORCE_MAX = 75.0
 
 @dataclass
 class Sweep:
+    """The record of one integral-gain sweep (module docstring, item 2): law, swept gain, the fixed gains, the gain
+    unit of the dimensionless sweep (1/T, 1/s), every trial (gain, stable, reason), the lowest unstable gain, the
+    highest stable one, the tuned gain (0.75·limit) and its verification."""
+
     law: str
     gain: str
     fixed: dict
@@ -68,6 +72,7 @@ class Sweep:
     verified: bool | None = None
 
     def as_dict(self) -> dict:
+        """The record as plain values for the gains file."""
         return {"law": self.law, "gain": self.gain, "fixed": self.fixed, "start": START * self.scale,
                 "budget": BUDGET, "limit": self.limit, "highest_stable": self.highest_stable,
                 "tuned": self.tuned, "fraction": FRACTION, "verified": self.verified,
@@ -211,6 +216,8 @@ HEADER = """\
 
 
 def write(result: dict, path, setup: ForceSetup = ForceSetup()) -> None:
+    """Write the gains file: HEADER, then the set-up, the gains per law, the rules and the sweep records of a
+    :func:`tune` result, under the key ``force_control``."""
     import yaml
 
     doc = {"force_control": {

@@ -1,4 +1,4 @@
-"""Identification experiments on the pure-python simulator (arm_sim, no ROS): data for tests,
+"""Identification experiments on the simulator (arm_sim's ArmSimulator, no ROS): data for tests,
 benchmarks and demos. Imports arm_sim lazily; the identification library itself never needs it.
 
 - :func:`rest_stops`: the arm placed at each pose at rest, the sensor oversampled there (fast: no

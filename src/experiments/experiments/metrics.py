@@ -11,6 +11,7 @@ from experiments.circle_fit import circle_fit  # noqa: F401  (the analysis' circ
 
 
 def metric(value: float | None, unit: str) -> dict:
+    """A results.json metric: ``{"value": float or None, "unit": unit}``."""
     return {"value": None if value is None else float(value), "unit": unit}
 
 

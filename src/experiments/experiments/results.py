@@ -8,7 +8,7 @@ Schema ``experiments.results/1`` (all metric values carry their unit)::
       "description": "...",
       "robot": "puma550",
       "seed": 1,
-      "code_version": "3f2a1c9 (dirty)",          # git describe of the checkout that ran it
+      "code_version": "3f2a1c9 (dirty)",          # short commit of the checkout that ran it
       "started": "2026-12-13T08:10:00Z",
       "wall_time_s": 41.2,
       "parameters": {...},                        # the experiment's own settings (trajectory, durations)
@@ -78,7 +78,8 @@ def validate(doc: dict) -> list[str]:
 
 
 def code_version(root: Path) -> str:
-    """``git describe`` of the checkout, marked dirty when it has uncommitted changes."""
+    """The checkout's short commit (``git rev-parse --short HEAD``), marked dirty when tracked files have
+    uncommitted changes; "unknown" outside a git checkout."""
     try:
         sha = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"], capture_output=True,
                              text=True, check=True).stdout.strip()
@@ -98,6 +99,7 @@ def write(doc: dict, path: Path) -> None:
 
 
 def load(path: Path) -> dict:
+    """A results.json read back; ValueError listing every schema problem."""
     doc = json.loads(Path(path).read_text())
     errors = validate(doc)
     if errors:

@@ -17,6 +17,9 @@ TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 
 @dataclass
 class Series:
+    """One topic of a bag: its type, the sample times (s, header stamps or receive time), the JointState joint names
+    and the numeric fields stacked per sample (``series[name]``)."""
+
     topic: str
     msgtype: str
     time: np.ndarray = field(default_factory=lambda: np.zeros(0))  # s

@@ -126,6 +126,7 @@ class PositionStep:
         return command
 
     def record(self, answered: int) -> Record:
+        """The Record of the first ``answered`` samples."""
         return Record(self.t[:answered], *(self.rec[k][:answered] for k in self.FIELDS), self.saturated[:answered])
 
 

@@ -20,7 +20,7 @@ from force_control.schedules import SCHEDULES, ConstantSchedule, StaircaseSchedu
 from force_control.session import SessionConfig
 from joint_controllers.outer_loop import design, effective_inertia
 
-# the gains each law reads (force_cycle.make_law); the others are ignored
+# the gains each law reads (force_control.cycle.make_law); the others are ignored
 LAW_GAINS = {"integral": ("k_int",), "damping": ("k_int", "damping"), "pole": ("k_int", "pole", "pole_on"),
              "explicit": ("k_int", "blend", "pole", "damping"), "implicit_pd": ("kp", "kd"),
              "implicit_torque": ("kp", "kd", "k_int")}
@@ -105,6 +105,8 @@ def base_params() -> list[Param]:
 
 
 def robot_params(model) -> list[Param]:
+    """The parameters that need the robot model: joint order, effort limits (URDF order), the task joint and the hold
+    positions, defaulted from the URDF."""
     names = model.joint_names
     n = len(names)
     effort = [j.effort for j in model.joints]
@@ -127,7 +129,7 @@ def robot_params(model) -> list[Param]:
 
 
 def law_gains(values: dict) -> dict:
-    """The gains dict of the selected law (force_cycle.make_law keys); kp/kd 0 left to the rule."""
+    """The gains dict of the selected law (force_control.cycle.make_law keys); kp/kd 0 left to the rule."""
     out = {}
     for key in LAW_GAINS[values["law"]]:
         v = values[f"gains.{key}"]
@@ -138,6 +140,8 @@ def law_gains(values: dict) -> dict:
 
 
 def schedule(values: dict):
+    """The desired-force schedule the ``force.*`` parameter values describe (ConstantSchedule, StepSchedule or
+    StaircaseSchedule)."""
     kind = values["force.schedule"]
     if kind == "constant":
         return ConstantSchedule(values["force.constant"])
@@ -149,6 +153,8 @@ def schedule(values: dict):
 
 
 def safety(values: dict) -> SafetyLimits | None:
+    """The SafetyLimits of the ``safety.*`` parameter values, or None when ``safety.enabled`` is false (an
+    ``acquire_time`` of 0 means never)."""
     if not values["safety.enabled"]:
         return None
     acquire = values["safety.acquire_time"]

@@ -38,13 +38,14 @@ import numpy as np
 
 STATIC_MODES = ("tare", "model", "model_tare")
 SOLVES = ("auto", "force", "wrench", "normal")
-# Weights default to the ratio of the suggested base-sensor noise (0.5 N, 0.05 N·m); only ratios matter.
-#: N, N·m: per-axis noise of the base sensor the project simulates (the thesis' sensor level); the
-#: default weights of the fit and the noise of the force-noise experiments
+#: N, N·m: per-axis noise of the base sensor the project simulates (0.5 N per force axis, 0.05 N·m per
+#: moment axis; the thesis quotes about 0.5 N·m for its AMTI sensor, ch. 4.2.2): the noise of the
+#: force-noise experiments and the default fit weights 1/sigma² (only their ratios matter to the fit)
 DEFAULT_SIGMA = (0.5, 0.5, 0.5, 0.05, 0.05, 0.05)
 
 
 def skew(r) -> np.ndarray:
+    """The 3 x 3 cross-product matrix [r]x of ``r`` (3,): [r]x v = r x v."""
     r = np.asarray(r, dtype=float)
     return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
 
@@ -61,6 +62,10 @@ def interaction_wrench(point, force) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ContactEstimatorConfig:
+    """How the contact force is estimated (module docstring): the static-wrench removal (STATIC_MODES), the fit
+    (SOLVES), the contact frame, the surface normal and the per-axis sensor noise sigma (N, N·m) that weights the
+    fit."""
+
     static: str = "model_tare"  # how the arm's static wrench is removed, STATIC_MODES
     solve: str = "auto"  # how F is fitted, SOLVES ("normal" needs ``normal``; auto: normal if given, else wrench)
     frame: str = "tool0"  # the contact point is this frame's origin
@@ -84,12 +89,15 @@ class ContactEstimatorConfig:
 
     @property
     def method(self) -> str:
+        """The fit actually used: ``solve``, with ``auto`` resolved to ``normal`` when a normal is given and to
+        ``wrench`` otherwise."""
         if self.solve == "auto":
             return "wrench" if self.normal is None else "normal"
         return self.solve
 
     @property
     def unit_normal(self) -> np.ndarray | None:
+        """The surface normal scaled to unit length (3,), or None when no normal is set."""
         if self.normal is None:
             return None
         n = np.asarray(self.normal, dtype=float)
@@ -98,6 +106,10 @@ class ContactEstimatorConfig:
 
 @dataclass(frozen=True)
 class ContactEstimate:
+    """One contact estimate: the force F on the arm (N, sensor frame, (3,)), the normal force n . F (N), the
+    interaction wrench W_int (6,), the contact point r (m, (3,)) and the residual W_int − G(r) F (6,) the contact
+    model does not explain."""
+
     force: np.ndarray  # N, on the arm, sensor frame
     normal_force: float  # N, n . F (or |F| without a normal)
     interaction: np.ndarray  # (6,) W_int, the wrench attributed to contact
@@ -120,6 +132,7 @@ class ContactEstimator:
 
     @property
     def tared(self) -> bool:
+        """True once :meth:`tare` has stored the static wrench."""
         return self._w_tare is not None
 
     def tare(self, q, wrench) -> None:
@@ -129,10 +142,14 @@ class ContactEstimator:
             self._w_model_tare = self.static_model(q)
 
     def static_model(self, q) -> np.ndarray:
+        """The model's static base wrench W_model(q) = ``base_wrench(q, 0, 0)`` (6,), N and N·m (eq 2.6 gravity
+        terms)."""
         n = self.model.nq
         return self.model.base_wrench(q, np.zeros(n), np.zeros(n))
 
     def static_wrench(self, q) -> np.ndarray:
+        """The arm's own static wrench W_static (6,) at ``q`` in the configured mode (module docstring, step 1);
+        RuntimeError in ``tare`` / ``model_tare`` mode before :meth:`tare`."""
         mode = self.config.static
         if mode == "model":
             return self.static_model(q)
@@ -157,6 +174,8 @@ class ContactEstimator:
         return float(g @ (W * w_int) / (g @ (W * g))) * n
 
     def update(self, q, wrench) -> ContactEstimate:
+        """The ContactEstimate of one sample: measured positions ``q`` (rad) and the raw base wrench (6,), N and N·m,
+        sensor frame."""
         point = self.model.frame_placement(q, self.config.frame).translation.copy()
         w_int = np.asarray(wrench, dtype=float) - self.static_wrench(q)
         F = self.solve(point, w_int)

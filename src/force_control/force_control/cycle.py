@@ -1,4 +1,5 @@
-"""One force-control cycle: what a node (or the offline harness) calls every control period, no ROS.
+"""One force-control cycle: what the force_controller node calls every control period (through
+:class:`~force_control.session.ForceSession`, as the offline bench :mod:`experiments.force_bench` does), no ROS.
 
     cycle = ForceCycle(model, "pole", gains, task, effort_limits, period,
                        contact=ContactEstimatorConfig(normal=...), limits=SafetyLimits(...))
@@ -16,8 +17,8 @@ torque, n joints. The laws (names as in the gains file, :mod:`experiments.force_
   (:class:`~force_control.laws.TorqueForceControl`);
 - ``explicit``: the torque loop closed on the base-sensor contact force below a blend frequency
   (:class:`~force_control.laws.ExplicitForceControl`);
-- ``implicit_pd``, ``implicit_torque``: the eqs 3.9-3.12 setpoint tracked by laws.py's ``pd`` or
-  ``torque`` (PD + base-sensor torque loop); joint stiffness = Kp.
+- ``implicit_pd``, ``implicit_torque``: the eqs 3.9-3.12 setpoint tracked by
+  :mod:`joint_controllers.laws`' ``pd`` or ``torque`` (PD + base-sensor torque loop); joint stiffness = Kp.
 """
 from __future__ import annotations
 
@@ -52,11 +53,16 @@ class Context:
 
 
 class TorqueLaw:
+    """Adapter of :class:`~force_control.laws.TorqueForceControl` (laws ``integral``, ``damping``, ``pole``) to the
+    ForceCycle law interface: ``reset(model, q0)`` and ``__call__(Context) -> (command, tau_des)`` over the task
+    joints."""
+
     def __init__(self, task: ForceTask, gains: TorqueForceGains, limits, period: float, pole_on: str = "desired"):
         self.law = TorqueForceControl(task, TorqueForceConfig(gains, tuple(float(x) for x in limits), period,
                                                               pole_on=pole_on))
 
     def reset(self, model, q0) -> None:
+        """Reset the torque loop (``model`` and ``q0`` are not needed by this law)."""
         self.law.reset()
 
     def __call__(self, c: Context):
@@ -65,10 +71,14 @@ class TorqueLaw:
 
 
 class ExplicitLaw:
+    """Adapter of :class:`~force_control.laws.ExplicitForceControl` (law ``explicit``) to the ForceCycle law
+    interface."""
+
     def __init__(self, task: ForceTask, gains: ExplicitForceGains, limits, period: float):
         self.law = ExplicitForceControl(task, ExplicitForceConfig(gains, tuple(float(x) for x in limits), period))
 
     def reset(self, model, q0) -> None:
+        """Reset the blended loop (``model`` and ``q0`` are not needed by this law)."""
         self.law.reset()
 
     def __call__(self, c: Context):
@@ -78,7 +88,8 @@ class ExplicitLaw:
 
 class ImplicitLaw:
     """Eqs 3.9-3.12 setpoint (linearised at the start configuration, touching the surface) tracked
-    by laws.py ``pd`` (k_int = 0) or ``torque`` (PD + torque loop) on each task joint."""
+    by :mod:`joint_controllers.laws` ``pd`` (k_int = 0) or ``torque`` (PD + torque loop, eqs 2.13-2.15)
+    on each task joint."""
 
     def __init__(self, task: ForceTask, kp: float, kd: float, k_int: float, k_env: float, limits, period: float,
                  n: int, names=()):
@@ -94,6 +105,8 @@ class ImplicitLaw:
         self.setpoint: ImplicitForceSetpoint | None = None
 
     def reset(self, model, q0, depth0: float = 0.0) -> None:
+        """Reset the position controllers and linearise the eqs 3.9-3.12 setpoint at ``q0`` (rad), the surface
+        penetration there being ``depth0`` (m)."""
         for c in self.controllers:
             c.reset()
         self.setpoint = ImplicitForceSetpoint(model, self.config, q0, depth0)
@@ -138,6 +151,10 @@ def make_law(name: str, gains: dict, task: ForceTask, limits, period: float, n: 
 
 @dataclass(frozen=True)
 class CycleOutput:
+    """One cycle: the command (N·m, task joints, after the supervisor), tau_des (N·m, task joints), the base-sensor
+    contact force along the normal (N), the stop state and reason, and which task joints the supervisor clipped at
+    the torque limit."""
+
     command: np.ndarray  # N·m, task joints, after the safety supervisor
     tau_des: np.ndarray  # N·m, task joints
     f_meas: float  # N, base-sensor contact force along the normal
@@ -183,6 +200,9 @@ class ForceCycle:
             self.supervisor.reset()
 
     def step(self, t: float, q, qdot, wrench, tau_est, f_des: float, tau_ff=None, f_rate: float = 0.0) -> CycleOutput:
+        """One control period at task time ``t`` (s): measured q (rad), qdot (rad/s), the raw base wrench (N, N·m),
+        tau_est (N·m), f_des (N) and its rate ``f_rate`` (N/s), arrays over all n joints; ``tau_ff`` the
+        feed-forward (N·m, default zero). Returns the task joints' CycleOutput."""
         q = np.asarray(q, dtype=float)
         n = q.size
         ff = np.zeros(n) if tau_ff is None else np.asarray(tau_ff, dtype=float)

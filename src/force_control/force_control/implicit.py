@@ -68,6 +68,10 @@ def force_for_position(x_des, k_tot: float):
 
 @dataclass(frozen=True)
 class ImplicitForceConfig:
+    """What the implicit setpoint needs: the environment stiffness estimate K_env (N/m), the joint stiffnesses K
+    (N·m/rad per joint, inf = rigid), the push direction d, the joints moved to apply the force and the contact
+    frame."""
+
     k_env: float  # N/m, the environment stiffness estimate
     joint_stiffness: tuple[float, ...]  # N·m/rad per joint (n,), inf = rigid
     direction: tuple[float, float, float]  # unit vector the arm pushes along (= -surface normal)

@@ -32,8 +32,8 @@ the contact force measured through the base sensor (:mod:`force_control.contact`
 joint torque. Closing an integral loop on the contact force alone is non-collocated: the link
 inertia sits between the actuator and the contact, and with friction removed by the loop the
 link-surface mode is nearly undamped (zeta ~ 0.02 from b_env), so such a loop only tolerates a small
-gain (a PI on the contact force around the torque loop, tuned by the sweep rule, ran into a
-friction-bounded oscillation that saturated within 20 s runs). The law therefore closes
+gain (a PI on the contact force around the torque loop, tuned by the sweep rule, settles into a
+friction-bounded oscillation that saturates within a 20 s run). The law therefore closes
 one integral loop on a complementary blend of the two measurements, per task joint,
 
     tau_c   = [J^T (f_meas d)]_i               the joint torque the measured contact force accounts for
@@ -60,6 +60,7 @@ POLE_ON = ("desired", "feedforward")
 
 
 def unit(vector) -> np.ndarray:
+    """``vector`` (3,) scaled to unit length; ValueError unless it is a finite nonzero 3-vector."""
     v = np.asarray(vector, dtype=float)
     norm = float(np.linalg.norm(v))
     if v.shape != (3,) or not math.isfinite(norm) or norm == 0.0:
@@ -80,6 +81,9 @@ def pole_alpha(pole: float, period: float) -> float:
 
 @dataclass(frozen=True)
 class ForceTask:
+    """The force task: the push direction d (unit 3-vector, sensor frame, = minus the surface normal), the
+    force-controlled joints (indices in the arm's joint order) and the contact frame."""
+
     direction: tuple[float, float, float]  # unit vector the arm pushes along (= -surface normal), sensor frame
     joints: tuple[int, ...] = (0,)  # force-controlled joints (indices in the arm's joint order)
     frame: str = "tool0"  # the contact point
@@ -91,11 +95,15 @@ class ForceTask:
 
     @property
     def d(self) -> np.ndarray:
+        """The unit push direction d (3,), sensor frame."""
         return unit(self.direction)
 
 
 @dataclass(frozen=True)
 class TorqueForceGains:
+    """Gains of the torque control of a force: K_int (1/s, eq 2.13), damping D (N·m·s/rad, eq 3.7) and the dominant
+    pole a (rad/s, eq 3.8; 0 = none)."""
+
     k_int: float  # 1/s, integral gain of the torque loop (eq 2.13)
     damping: float = 0.0  # N·m·s/rad, D of eq 3.7
     pole: float = 0.0  # rad/s, a of eq 3.8 (0 = none)
@@ -103,6 +111,10 @@ class TorqueForceGains:
 
 @dataclass(frozen=True)
 class TorqueForceConfig:
+    """Settings of :class:`TorqueForceControl`: gains, effort limit per task joint (N·m), control period T (s), where
+    the eq 3.8 pole acts (``pole_on``, POLE_ON), the anti-windup and the integral bound (N·m; None = the effort
+    limit), joint names for messages."""
+
     gains: TorqueForceGains
     effort_limits: tuple[float, ...]  # N·m, one per task joint
     period: float = 0.008  # s
@@ -116,6 +128,8 @@ class TorqueForceConfig:
             raise ValueError(f"pole_on = '{self.pole_on}' is not one of {list(POLE_ON)}")
 
     def joint_configs(self) -> list[JointConfig]:
+        """One ``torque_tracking`` JointConfig of joint_controllers.laws per task joint, carrying these gains and
+        limits."""
         g = self.gains
         names = self.names or tuple(f"force joint {i}" for i in range(len(self.effort_limits)))
         return [JointConfig("torque_tracking", Gains(k_int=g.k_int, damping=g.damping, pole=g.pole),
@@ -149,6 +163,7 @@ class TorqueForceControl:
         self._limits = np.asarray(config.effort_limits, dtype=float)
 
     def reset(self) -> None:
+        """Forget every task joint's integral and filter state."""
         for j in self.joints:
             j.reset()
 
@@ -170,6 +185,9 @@ class TorqueForceControl:
 
 @dataclass(frozen=True)
 class ExplicitForceGains:
+    """Gains of the explicit law: K_int (1/s) of the blended loop, the blend frequency ω_b (rad/s), the dominant pole
+    a on tau_des (rad/s, 0 = none) and the damping D (N·m·s/rad, eq 3.7)."""
+
     k_int: float  # 1/s, integral gain of the blended loop
     blend: float  # rad/s, ω_b: below it the loop is closed on the contact force, above on tau_est
     pole: float = 0.0  # rad/s, dominant pole a/(s+a) on tau_des (0 = none)
@@ -178,6 +196,9 @@ class ExplicitForceGains:
 
 @dataclass(frozen=True)
 class ExplicitForceConfig:
+    """Settings of :class:`ExplicitForceControl`: gains, effort limit per task joint (N·m), control period T (s), the
+    anti-windup and joint names for messages."""
+
     gains: ExplicitForceGains
     effort_limits: tuple[float, ...]  # N·m, one per task joint
     period: float = 0.008
@@ -189,6 +210,7 @@ class ExplicitForceConfig:
             raise ValueError(f"the blend frequency must be > 0 rad/s, got {self.gains.blend}")
 
     def inner(self) -> TorqueForceConfig:
+        """The TorqueForceConfig of the inner torque loop (pole on tau_des, ``pole_on = "desired"``)."""
         g = self.gains
         return TorqueForceConfig(TorqueForceGains(g.k_int, g.damping, g.pole), self.effort_limits, self.period,
                                  pole_on="desired", anti_windup=self.anti_windup, names=self.names)
@@ -204,6 +226,7 @@ class ExplicitForceControl:
         self.correction = np.zeros(len(task.joints))  # c, N·m
 
     def reset(self) -> None:
+        """Forget the inner loop's state and the blend correction c."""
         self.inner.reset()
         self.correction = np.zeros(len(self.task.joints))
 

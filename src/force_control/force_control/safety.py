@@ -31,6 +31,10 @@ STOP_ACTIONS = ("zero", "hold")
 
 @dataclass(frozen=True)
 class SafetyLimits:
+    """The supervisor's limits (module docstring): force limit (N), torque limit per task joint (N·m), contact
+    threshold (N), contact-loss, over-force and acquisition times (s), whether contact counts as established from
+    the start, and the stop action (STOP_ACTIONS)."""
+
     force_limit: float = 50.0  # N
     torque_limit: float | tuple[float, ...] = math.inf  # N·m per task joint
     contact_threshold: float = 0.5  # N
@@ -53,6 +57,9 @@ class SafetyLimits:
 
 @dataclass(frozen=True)
 class SafetyOutput:
+    """One supervisor step: the command to send (N·m, task joints), whether the task is stopped and why, which joints
+    were clipped at the torque limit, and whether the force counts as contact."""
+
     command: np.ndarray  # N·m, what to send
     stopped: bool
     reason: str  # "" while running
@@ -61,11 +68,16 @@ class SafetyOutput:
 
 
 class ContactSupervisor:
+    """Torque and force limits, contact loss and no-contact checks with a latched stop (module docstring);
+    :meth:`update` once per control period."""
+
     def __init__(self, limits: SafetyLimits = SafetyLimits()):
         self.limits = limits
         self.reset()
 
     def reset(self) -> None:
+        """Clear the stop and the timers: contact counts as not yet established (unless ``in_contact_at_start``), the
+        first update starts the clock."""
         self.stopped = False
         self.reason = ""
         self.established = self.limits.in_contact_at_start
@@ -78,6 +90,9 @@ class ContactSupervisor:
         self.stopped, self.reason = True, reason
 
     def update(self, t: float, force: float, command, tau_ff=None) -> SafetyOutput:
+        """One period at time ``t`` (s): the measured contact force (N, along the task normal), the force law's
+        ``command`` (N·m, task joints) and the feed-forward ``tau_ff`` (N·m) sent while stopped with ``zero``;
+        returns the SafetyOutput."""
         lim = self.limits
         command = np.asarray(command, dtype=float)
         if self._t0 is None:

@@ -22,12 +22,15 @@ SCHEDULES = ("constant", "step", "staircase")
 
 @dataclass(frozen=True)
 class ConstantSchedule:
+    """f_des = ``value`` (N) at all times."""
+
     value: float = 0.0
 
     def __call__(self, t: float) -> float:
         return self.value
 
     def rate(self, t: float) -> float:
+        """df_des/dt = 0 (N/s)."""
         return 0.0
 
 
@@ -44,6 +47,7 @@ class StepSchedule:
         return self.after if t >= self.start - 1e-9 else self.before
 
     def rate(self, t: float) -> float:
+        """df_des/dt = 0 (N/s): the step is not differentiated."""
         return 0.0
 
 
@@ -52,7 +56,7 @@ class StaircaseSchedule:
     """Resolution ladders back to back: ramp 0 -> ``base`` (N) over ``ramp`` s, hold ``base`` until
     ``start``; then for each size s of ``sizes`` (in the given order) ``holds`` holds of ``hold`` s,
     alternating base (first), base + s, base, ... With one size it is
-    :class:`~experiments.force_bench.LadderSchedule`."""
+    :class:`LadderSchedule`."""
 
     sizes: tuple[float, ...]
     base: float = 5.0
@@ -69,10 +73,12 @@ class StaircaseSchedule:
 
     @property
     def segment(self) -> float:
+        """Duration of one ladder, ``holds`` · ``hold`` (s)."""
         return self.hold * self.holds
 
     @property
     def duration(self) -> float:
+        """Task time of the whole staircase: ``start`` plus one segment per size (s)."""
         return self.start + self.segment * len(self.sizes)
 
     def __call__(self, t: float) -> float:
@@ -85,6 +91,7 @@ class StaircaseSchedule:
         return self.base + (self.sizes[i] if k % 2 == 1 else 0.0)
 
     def rate(self, t: float) -> float:
+        """df_des/dt (N/s): base/ramp during the ramp, 0 elsewhere."""
         return self.base / self.ramp if 0 <= t < self.ramp else 0.0
 
     def windows(self, i: int) -> list[tuple[float, float, float]]:
@@ -109,9 +116,11 @@ class LadderSchedule:
 
     @property
     def duration(self) -> float:
+        """Task time of the ladder: ``start`` + ``holds`` · ``hold`` (s)."""
         return self.start + self.hold * self.holds
 
     def level(self, k: int) -> float:
+        """Desired force of hold k (N): base for even k, base + size for odd k."""
         return self.base + (self.size if k % 2 == 1 else 0.0)
 
     def __call__(self, t: float) -> float:
@@ -123,6 +132,7 @@ class LadderSchedule:
         return self.level(k)
 
     def rate(self, t: float) -> float:
+        """df_des/dt (N/s): base/ramp during the ramp, 0 elsewhere."""
         return self.base / self.ramp if t < self.ramp else 0.0
 
     def windows(self) -> list[tuple[float, float, float]]:
@@ -145,6 +155,7 @@ class SequenceSchedule:
         return f
 
     def rate(self, t: float) -> float:
+        """df_des/dt = 0 (N/s): the levels are not differentiated."""
         return 0.0
 
 
@@ -163,6 +174,7 @@ class TrialSchedule:
 
     @property
     def duration(self) -> float:
+        """Task time of the trial: sine_start + sine_time + 2 s (the two steps, 1 s each)."""
         return self.sine_start + self.sine_time + 2.0
 
     def __call__(self, t: float) -> float:
@@ -176,6 +188,7 @@ class TrialSchedule:
         return 0.5 * self.level if t < t1 + 1.0 else 1.5 * self.level
 
     def rate(self, t: float) -> float:
+        """df_des/dt (N/s): the sine's derivative while it runs, 0 elsewhere."""
         if self.sine_start <= t < self.sine_start + self.sine_time:
             w = 2 * math.pi * self.frequency
             return self.amplitude * w * math.cos(w * (t - self.sine_start))

@@ -2,8 +2,8 @@
 one :class:`~force_control.cycle.ForceCycle` period on the task joints and the hold of the
 other joints. The node (:mod:`force_control.node`) only pairs the topics and publishes.
 
-The sequence is the offline bench's (:func:`experiments.force_bench.run`), sample by
-sample, so a lockstep run over DDS and an offline run of the same law are the same computation:
+The offline bench (:func:`experiments.force_bench.run`) runs this same session sample by sample, so
+a lockstep run over DDS and an offline run of the same law are the same computation:
 
 - samples k = 0 .. P−1 (P = round(tare_time / T)): the *tare phase*. The task joints get their
   feed-forward (gravity) torque only, the other joints PD + gravity feed-forward on their hold
@@ -17,9 +17,9 @@ sample, so a lockstep run over DDS and an offline run of the same law are the sa
 The torque estimate tau_est is the caller's (over DDS: ft_estimator's ``estimated_joint_torque`` in
 ``tare`` mode with ``remove_gravity``, eqs 2.10-2.11, tared on its first sample).
 
-Schedules of f_des (N, from the end of the tare): :mod:`force_control.schedules` (e.g.
-:class:`~force_control.schedules.StaircaseSchedule` (the resolution ladders of :mod:`experiments.force_measures`, one
-per size, back to back in one run).
+Schedules of f_des (N, from the end of the tare): :mod:`force_control.schedules`, e.g.
+:class:`~force_control.schedules.StaircaseSchedule` (the resolution ladders of
+:mod:`experiments.force_measures`, one per size, back to back in one run).
 """
 from __future__ import annotations
 
@@ -67,8 +67,8 @@ class SessionConfig:
     """Everything one force task needs (the force_controller node builds it from its parameters,
     :func:`force_control.config.session_config`); forces N, torques N·m, positions rad, times s."""
 
-    law: str  # a name of force_cycle.FORCE_LAWS
-    gains: dict  # the law's gains (force_cycle.make_law keys)
+    law: str  # a name of force_control.cycle.FORCE_LAWS
+    gains: dict  # the law's gains (force_control.cycle.make_law keys)
     task: ForceTask
     effort_limits: tuple[float, ...]  # N·m, all n joints (URDF order)
     period: float  # s
@@ -137,6 +137,7 @@ class ForceSession:
 
     @property
     def schedule(self):
+        """The current desired-force schedule f_des(t) (with ``.rate(t)``)."""
         return self.config.schedule
 
     def set_schedule(self, schedule) -> None:

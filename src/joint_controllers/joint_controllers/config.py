@@ -120,6 +120,8 @@ def joint_configs(values: dict, model) -> list[JointConfig]:
 
 
 def trajectory_spec(values: dict) -> TrajectorySpec:
+    """The TrajectorySpec the ``trajectory.*`` parameter values describe (``trajectory.joints`` is ignored for hold
+    and setpoint; a zero ``circle.normal`` means the first moving joint's axis)."""
     def tup(key):
         return tuple(float(x) for x in values[key])
 

@@ -87,6 +87,7 @@ class Gains:
     pole: float = 0.0
 
     def as_dict(self) -> dict[str, float]:
+        """Every gain by name (the keys of GAIN_RANGES), in SI units."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
@@ -148,10 +149,13 @@ class JointConfig:
 
     @property
     def uses_estimate(self) -> bool:
+        """True for the torque laws (TORQUE_LAWS), which need the estimated joint torque τ_est every sample (eqs
+        2.13/2.20)."""
         return self.law in TORQUE_LAWS
 
     @property
     def integral_bound(self) -> float:
+        """Bound of the integral term (N·m): ``integral_limit``, or the effort limit when that is None."""
         return self.effort_limit if self.integral_limit is None else self.integral_limit
 
 
@@ -187,10 +191,12 @@ class JointController:
         self.state = JointState()
 
     def reset(self) -> None:
+        """Forget the integral, the eq 3.8 filter state and the last command (a fresh JointState)."""
         self.state = JointState()
 
     def configure(self, config: JointConfig) -> None:
-        """New gains/settings from the next update; the integral is kept unless the law changed."""
+        """New gains/settings from the next update; the integral is kept (clipped to the new bound) unless the law
+        or the outer loop changed, which resets the state."""
         if config.law != self.config.law or config.outer != self.config.outer:
             self.reset()
         self.config = config
@@ -264,17 +270,22 @@ class ArmController:
 
     @property
     def configs(self) -> list[JointConfig]:
+        """The current JointConfig of every joint, in ``joint_names`` order."""
         return [j.config for j in self.joints]
 
     @property
     def needs_estimate(self) -> list[bool]:
+        """Per joint, whether its law needs τ_est (JointConfig.uses_estimate)."""
         return [j.config.uses_estimate for j in self.joints]
 
     def reset(self) -> None:
+        """Reset every joint's controller state (JointController.reset)."""
         for j in self.joints:
             j.reset()
 
     def configure(self, index: int, config: JointConfig) -> None:
+        """New config for the joint at ``index`` (JointController.configure: the integral is kept unless the law or
+        outer loop changed)."""
         self.joints[index].configure(config)
 
     def update(self, q, qdot, qd, qd_dot, tau_est=None, tau_ff=None, tau_ref=None,

@@ -1,4 +1,5 @@
-"""The outer position loop shared by every controller of a comparison (protocol item 2), no ROS.
+"""The outer position loop shared by every controller of a comparison (the same Kp, Kd for all, so a
+comparison measures what each controller adds to it), no ROS.
 
 Rule (documented, automatic, no hand-picking):
 
@@ -30,6 +31,9 @@ import numpy as np
 
 @dataclass(frozen=True)
 class OuterLoopRule:
+    """The documented rule: damping ratio ζ and the stability margins (phase margin in deg, gain margin as a ratio)
+    the largest ω must keep."""
+
     zeta: float = 0.7
     phase_margin_deg: float = 30.0
     gain_margin: float = 2.0
@@ -37,6 +41,9 @@ class OuterLoopRule:
 
 @dataclass(frozen=True)
 class OuterLoop:
+    """The designed outer loop of one joint: Kp = J_eff·ω², Kd = 2ζ·J_eff·ω, with the margins and the gain-crossover
+    frequency the loop actually has."""
+
     kp: float  # N·m/rad
     kd: float  # N·m·s/rad
     omega: float  # rad/s

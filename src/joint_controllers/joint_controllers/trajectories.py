@@ -31,6 +31,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Setpoint:
+    """The desired state of all n joints at one trajectory time; arrays of shape (n,) in the arm's joint order."""
+
     position: np.ndarray  # rad, desired joint positions
     velocity: np.ndarray  # rad/s, desired joint velocities
     torque: np.ndarray  # N·m, desired joint torques (torque_tracking laws; zero otherwise)
@@ -78,19 +80,26 @@ class Trajectory:
         return Setpoint(self.base.copy(), np.zeros(n), np.zeros(n))
 
     def sample(self, t: float) -> Setpoint:
+        """The Setpoint at trajectory time ``t`` (s); the base class holds ``base``."""
         return self._hold()
 
 
 class Hold(Trajectory):
+    """q_d = base on every joint, q̇_d = 0 (``joints`` and ``start`` are accepted and change nothing)."""
+
     pass
 
 
 class Step(Trajectory):
+    """q_d = base + ``amplitude`` (rad, one value or one per moving joint) on ``joints`` for t >= start; q̇_d = 0
+    (the step is not differentiated)."""
+
     def __init__(self, base, joints, amplitude, start: float = 0.0):
         super().__init__(base, joints, start)
         self.amplitude = _per_joint(amplitude, self.joints, "step amplitude")
 
     def sample(self, t):
+        """``base`` before ``start``, base + amplitude on the moving joints from then on."""
         sp = self._hold()
         if t >= self.start:
             sp.position[self.joints] += self.amplitude
@@ -98,6 +107,10 @@ class Step(Trajectory):
 
 
 class Triangle(Trajectory):
+    """Triangular wave about ``base`` on ``joints``: 0 -> +A -> 0 -> -A -> 0 with |q̇_d| = ``speed`` (rad/s), or
+    speed = 4·|A|·``frequency`` (Hz); exactly one of the two is given. A negative amplitude mirrors the wave (it
+    goes to −|A| first). The chapter 2 fine-motion tasks (Table 2.1, Table 2.3)."""
+
     def __init__(self, base, joints, amplitude, speed=None, frequency=None, start: float = 0.0):
         super().__init__(base, joints, start)
         self.amplitude = _per_joint(amplitude, self.joints, "triangle amplitude")
@@ -114,9 +127,11 @@ class Triangle(Trajectory):
 
     @property
     def period(self) -> np.ndarray:
+        """Period 4|A|/speed per moving joint (s); NaN where the speed is zero."""
         return 4.0 * np.abs(self.amplitude) / np.where(self.speed > 0, self.speed, np.nan)
 
     def sample(self, t):
+        """Position and slope of the wave at t − start on the moving joints (``base`` before start)."""
         sp = self._hold()
         if t >= self.start:
             value, slope = triangle_wave(t - self.start, np.abs(self.amplitude), self.speed)
@@ -126,12 +141,16 @@ class Triangle(Trajectory):
 
 
 class Sine(Trajectory):
+    """q_d = base + A·sin(2π f (t − start)) on ``joints``, amplitude A (rad) and frequency f (Hz) per moving joint;
+    q̇_d its exact derivative."""
+
     def __init__(self, base, joints, amplitude, frequency, start: float = 0.0):
         super().__init__(base, joints, start)
         self.amplitude = _per_joint(amplitude, self.joints, "sine amplitude")
         self.frequency = _per_joint(frequency, self.joints, "sine frequency")
 
     def sample(self, t):
+        """The sine's position and velocity at t on the moving joints (``base`` before start)."""
         sp = self._hold()
         if t >= self.start:
             w = 2.0 * math.pi * self.frequency
@@ -149,6 +168,8 @@ class TorqueTriangle(Trajectory):
         self.offset = _per_joint(offset, self.joints, "torque offset")
 
     def sample(self, t):
+        """Positions hold ``base``; τ_ref = offset + triangular wave on the moving joints (offset alone before
+        ``start``)."""
         sp = self._hold()
         torque = self.wave.sample(t).position
         sp.torque[self.joints] = self.offset + torque[self.joints]
@@ -156,6 +177,8 @@ class TorqueTriangle(Trajectory):
 
 
 class IKError(RuntimeError):
+    """Inverse kinematics did not reach the target (the message gives the residual and the joints)."""
+
     pass
 
 
@@ -232,6 +255,7 @@ class CartesianCircle(Trajectory):
 
     @property
     def omega(self) -> float:
+        """Signed angular rate φ̇ = direction·speed/radius of the point on the circle (rad/s)."""
         return self.direction * self.speed / self.radius  # rad/s
 
     def point(self, tau: float) -> tuple[np.ndarray, np.ndarray]:
@@ -324,6 +348,8 @@ class SetpointStream(Trajectory):
         self.set_at = float(t)
 
     def sample(self, t):
+        """Apply the queued setpoints due by ``t``; return the latest desired positions, their velocities (zero once
+        ``velocity_timeout`` has passed since they were set) and zero torques."""
         while self.queue and self.queue[0][0] <= t + 1e-9:
             at, _, idx, pos, vel = self.queue.pop(0)
             self._apply(idx, pos, vel, at)

@@ -1,4 +1,4 @@
-"""Fair, automated tuning of the controllers of one comparison (experiment protocol item 2).
+"""Fair, automated tuning of the controllers of one comparison (one procedure for all of them).
 
 One procedure, the same for every controller, run in the simulator (arm_sim, offline):
 
@@ -17,7 +17,7 @@ One procedure, the same for every controller, run in the simulator (arm_sim, off
    - limit = the lowest unstable value found; tuned = 0.75·limit; one more trial at the tuned value
      verifies it is stable (``budget`` counts the sweep trials, every controller gets budget + 1).
      If that trial is unstable (a friction limit cycle's stable/unstable boundary need not be
-     monotone in the gain), the tuned value is now the lowest unstable value found: it becomes the
+     monotone in the gain), the tuned value is then the lowest unstable value found: it becomes the
      limit and 75 % of it is verified in turn, at most ``MAX_REVERIFY`` = 4 more times.
    - Several joints under test (the circles: joints 2 and 3 under one law): ONE dimensionless
      sweep per controller, shared by its joints (Ki_j = g·Kp_j/T, K_int_j = g/T: the same integral

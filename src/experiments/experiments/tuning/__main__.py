@@ -21,6 +21,8 @@ def _value(text: str):
 
 
 def main(argv=None) -> int:
+    """The ``python -m experiments.tuning`` command line (``--help``); returns the exit status: 1 when a tuned
+    gain failed its verification trial (tuning, ``--merge``), else 0."""
     p = argparse.ArgumentParser(prog="python -m experiments.tuning", description=tuning_doc.__doc__.split("\n")[0])
     p.add_argument("--robot", help="robot (default: the experiment's)")
     p.add_argument("--experiment", help=f"one of {list(EXPERIMENTS)} (default: the robot's "

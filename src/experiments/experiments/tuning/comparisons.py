@@ -22,11 +22,16 @@ class Candidate:
 
     @property
     def name(self) -> str:
+        """The candidate's name in the comparison: ``label``, or the law."""
         return self.label or self.law
 
 
 @dataclass(frozen=True)
 class Experiment:
+    """One tuning comparison: the robot, the joints under test, the test motion, the candidates, the trial and
+    evaluation durations (s), the arm_sim overrides, the gains file stem and the basesense experiments that load
+    it."""
+
     name: str
     robot: str
     joints: tuple[str, ...]  # joints under test (the motion's joints)
@@ -41,6 +46,7 @@ class Experiment:
 
     @property
     def joint(self) -> str:
+        """The first joint under test (its sweep gives the gain unit of the others)."""
         return self.joints[0]
 
     @property
@@ -50,6 +56,7 @@ class Experiment:
 
     @property
     def stem(self) -> str:
+        """File stem of the gains file in config/controllers: ``out_name`` or <robot>_<name>."""
         return self.out_name or f"{self.robot}_{self.name}"
 
 

@@ -9,7 +9,7 @@ import numpy as np
 from experiments.twin import Record
 
 
-# structural-oscillation rule (module docstring, 3 (d)); the same for every controller and experiment
+# structural-oscillation rule (experiments.tuning, step 3 (d)); the same for every controller and experiment
 OSC_COUNTS = 3.0  # hysteresis of a reversal, encoder counts
 
 

@@ -18,6 +18,10 @@ from joint_controllers import outer_loop
 # ------------------------------------------------------------------ evaluation
 @dataclass
 class Result:
+    """One candidate's comparison run: law and outer loop, the gains of the first joint under test, its RMS and max
+    error (deg; torque tracking N·m) and RMS error through the encoder (torque: as the controller saw it), every
+    measure by name and, if kept, the run's Record."""
+
     law: str
     outer: str
     gains: dict  # of the first joint under test
@@ -91,6 +95,9 @@ def setup_from_file(params_file: str, experiment: str | None = None, period: flo
 
 
 def file_gains(setup: Setup, params_file: str, cand: Candidate) -> dict[int, dict]:
+    """Gains per joint under test of ``cand`` from ``params_file`` (its node section, see
+    :func:`~experiments.tuning.gains_file.sections`): the swept gain read from the file, the fixed ones from the
+    candidate."""
     doc = load_gains(params_file, sections(setup.experiment).get(cand.name, MAIN_SECTION))
     out = {}
     for j in setup.joints:
@@ -117,6 +124,8 @@ def evaluate(params_file: str, period: float | None = None, duration: float | No
 
 
 def format_results(results: list[Result], period: float) -> str:
+    """A printable table of :func:`evaluate`'s results: RMS, max, RMS seen through the encoder (or estimate) and RMS
+    relative to the best, then every measure when there are more than three."""
     torque = any(k.startswith("rms_nm") for k in results[0].metrics)
     best = min(r.rms_deg for r in results) or math.nan
     what = "desired - transmitted torque (N·m)" if torque else "desired - true position (deg)"

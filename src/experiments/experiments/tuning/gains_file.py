@@ -128,6 +128,8 @@ def _section(tuning: Tuning, section: str, main: Candidate) -> dict:
 
 
 def sweep_tree(tuning: Tuning) -> dict:
+    """The sweep record (``<stem>.sweep.yaml``): experiment, command, periods, budget, the instability criterion's
+    numbers, the outer loop per joint and every trial of every sweep."""
     s = tuning.setup
     names = s.model.joint_names
     return _plain({
@@ -154,6 +156,8 @@ def sweep_tree(tuning: Tuning) -> dict:
 
 
 def header(tuning: Tuning) -> list[str]:
+    """The gains file's header comment lines: what was tuned, the command that reproduces it, the procedure with its
+    numbers and the sweep record in short."""
     s = tuning.setup
     e = s.experiment
     names = s.model.joint_names
@@ -209,6 +213,8 @@ def header(tuning: Tuning) -> list[str]:
 
 
 def write(tuning: Tuning, out: Path) -> tuple[Path, Path]:
+    """Write the gains params file ``out`` (header + :func:`params_tree`) and its sweep record next to it; returns
+    both paths."""
     import yaml
 
     out = Path(out)
@@ -224,6 +230,7 @@ def write(tuning: Tuning, out: Path) -> tuple[Path, Path]:
 
 
 def load_gains(params_file: str, section: str = MAIN_SECTION) -> dict:
+    """The ros__parameters of node section ``section`` of a gains params file."""
     import yaml
 
     return yaml.safe_load(Path(params_file).read_text())[section]["ros__parameters"]

@@ -30,6 +30,7 @@ class CachedTrajectory:
         self.cache: dict[float, Setpoint] = {}
 
     def sample(self, t: float) -> Setpoint:
+        """The setpoint at ``t`` (s), computed once per time and copied out."""
         sp = self.cache.get(t)
         if sp is None:
             sp = self.cache[t] = self.trajectory.sample(t)
@@ -38,6 +39,10 @@ class CachedTrajectory:
 
 @dataclass
 class Trial:
+    """One tuning trial: the swept gain (physical units), verdict and reason, max encoder error and RMS true error
+    (deg; torque tracking N·m, see ``unit``), the fraction of samples at the effort limit, and per joint the
+    output reversals, their frequency (Hz) and the swept gain."""
+
     gain: float  # the swept gain of the first joint under test (physical units)
     verdict: str  # "stable" | "unstable"
     reason: str
@@ -52,6 +57,9 @@ class Trial:
 
 @dataclass
 class Sweep:
+    """One candidate's sweep: law, outer loop, swept gain, every trial, the instability limit and the tuned gain of
+    the first joint under test, whether the tuned gain was verified, the candidate's label."""
+
     law: str
     outer: str
     gain: str
@@ -84,6 +92,7 @@ class Setup:
 
     @property
     def joint(self) -> int:
+        """Index of the first joint under test."""
         return self.joints[0]
 
     def scale(self, cand: Candidate, j: int) -> float:
@@ -149,6 +158,10 @@ def _amplitudes(experiment: Experiment, model, q0, joints) -> dict[int, float]:
 def make_setup(experiment: Experiment, period: float | None = None, design_period: float | None = None,
                sim_params: str | None = None, joint: str | None = None,
                sim_overrides: dict | None = None) -> Setup:
+    """The Setup of ``experiment``: the simulator from ``sim_params`` (default config/<robot>.yaml) with the
+    experiment's and the given overrides, the shared outer loop designed at ``design_period`` (default the control
+    period) and q0, and the motion's amplitude and frequency; ``joint`` moves a one-joint experiment to another
+    joint."""
     from arm_sim.config import offline_config
     from arm_sim.simulator import ArmSimulator
 
@@ -265,6 +278,8 @@ def sweep(setup: Setup, cand: Candidate, budget: int = 12, duration: float | Non
 
 @dataclass
 class Tuning:
+    """A complete tuning: its Setup, the sweeps of the swept candidates, the budget and the command line that ran it."""
+
     setup: Setup
     sweeps: list[Sweep]
     budget: int
