@@ -1,4 +1,4 @@
-"""The end-effector Jacobian against finite differences, and the contact-force estimate (contact.py)
+"""The end-effector Jacobian against finite differences, and the contact-force estimate (force_control.contact)
 against exact wrenches and the simulator's ground truth."""
 import math
 

@@ -1,4 +1,4 @@
-"""Safe contact (force_safety.py): torque clip, force-limit stop, contact-loss stop, latching."""
+"""Safe contact (force_control.safety): torque clip, force-limit stop, contact-loss stop, latching."""
 import math
 
 import numpy as np

@@ -45,7 +45,7 @@ def base_params() -> list[Param]:
         Param("estimate_timeout", 1.0, "wall-clock seconds a joint_states sample waits for its base_wrench and "
               "estimated_joint_torque before it is answered with the last ones received (a warning each "
               "time); 0 = wait forever", 0.0, 3600.0, unit="s"),
-        Param("law", "pole", "force law (force_cycle): integral (eq 2.13), damping (eq 3.7), pole (eq 3.8), "
+        Param("law", "pole", "force law: integral (eq 2.13), damping (eq 3.7), pole (eq 3.8), "
               "explicit (closed on the base-sensor contact force, ch. 5.2), implicit_pd / implicit_torque "
               "(eqs 3.9-3.12 setpoint tracked by PD without / with the base-sensor torque loop)",
               choices=FORCE_LAWS),
@@ -71,7 +71,7 @@ def base_params() -> list[Param]:
         Param("hold.at_first_sample", True, "hold the non-task joints at the first measured position (false: "
               "at hold.positions)"),
         Param("contact.static", "model_tare", "how the arm's own static wrench is removed from the base wrench "
-              "(contact.py)", choices=STATIC_MODES),
+              "(force_control.contact)", choices=STATIC_MODES),
         Param("contact.solve", "auto", "contact force fit (auto = along the surface normal)", choices=SOLVES),
         Param("contact.sigma", list(DEFAULT_SIGMA), "per-axis base-sensor noise, weights of the fit (only ratios "
               "matter)", 1e-9, 1e6, length=6, unit="N, N·m"),
@@ -88,7 +88,7 @@ def base_params() -> list[Param]:
         Param("force.staircase.start", 3.0, "staircase: first ladder starts (>= ramp)", 0.0, 1e4, unit="s"),
         Param("force.staircase.hold", 5.0, "staircase: duration of each hold", 1e-3, 1e4, unit="s"),
         Param("force.staircase.holds", 8, "staircase: holds per ladder (base, base + size, ...)", 2, 1000),
-        Param("safety.enabled", True, "safe contact (force_safety): torque limit, stop on over-force, on "
+        Param("safety.enabled", True, "safe contact: torque limit, stop on over-force, on "
               "contact lost and on no contact"),
         Param("safety.force_limit", 100.0, "stop when the contact force exceeds this", 1e-3, 1e5, unit="N"),
         Param("safety.over_time", 0.0, "for at least this long", 0.0, 1e3, unit="s"),
