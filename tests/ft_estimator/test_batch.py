@@ -9,7 +9,7 @@ import pytest
 
 from arm_description import urdf_path
 from arm_description.model import ArmModel
-from ft_estimator import (Calibration, Differentiator, EstimatorConfig, FilterConfig, TorqueEstimator,
+from ft_estimator import (Calibration, Differentiator, EstimatorConfig, FilterConfig, SampleTerms, TorqueEstimator,
                           dynamic_torques, static_torques, torque_map)
 from ft_estimator.batch import (differentiate_svf, dynamic_torques_batch, estimate_batch, estimate_run,
                                 static_torques_batch, supported, tare_torques_batch, torque_maps)
@@ -149,9 +149,10 @@ def test_building_blocks_equal_the_per_sample_functions(robot):
     A = torque_maps(model, Q)
     assert A.shape == (N, n, 6)
     assert np.abs(A - np.array([torque_map(model, q) for q in Q])).max() < 1e-12
-    assert _worst(static_torques_batch(model, Q, W), [static_torques(model, q, w) for q, w in zip(Q, W)]) < REL
+    assert _worst(static_torques_batch(model, Q, W),
+                  [static_torques(SampleTerms(model, q), w) for q, w in zip(Q, W)]) < REL
     assert _worst(dynamic_torques_batch(model, Q, V, Acc, W),
-                  [dynamic_torques(model, q, v, a, w) for q, v, a, w in zip(Q, V, Acc, W)]) < REL
+                  [dynamic_torques(SampleTerms(model, q), w, v, a) for q, v, a, w in zip(Q, V, Acc, W)]) < REL
     tare_w, tare_tau = W[0], rng.normal(size=n)
     assert _worst(tare_torques_batch(model, Q, W, tare_w, tare_tau),
                   [torque_map(model, q) @ (w - tare_w) + tare_tau for q, w in zip(Q, W)]) < REL

@@ -8,7 +8,7 @@ from arm_description.model import ArmModel
 from arm_sim.config import offline_config
 from arm_sim.simulator import ArmSimulator
 from arm_sim.world import ArmWorld
-from ft_estimator import (EstimatorConfig, TorqueEstimator, dynamic_torques, proximal_form_torques,
+from ft_estimator import (EstimatorConfig, SampleTerms, TorqueEstimator, dynamic_torques, proximal_form_torques,
                           static_torques, tare_torques, torque_map)
 from ft_estimator.identified import parse_parameters
 
@@ -93,11 +93,11 @@ def test_dynamic_equals_inverse_dynamics_for_random_states(robot):
         F = rng.normal(size=3) * 30
         w = model.base_wrench(q, v, a, external={"tool0": F})
         expected = model.inverse_dynamics(q, v, a) - model.frame_jacobian(q, "tool0")[:3].T @ F
-        assert _rel(dynamic_torques(model, q, v, a, w), expected) < 1e-9
+        assert _rel(dynamic_torques(SampleTerms(model, q), w, v, a), expected) < 1e-9
         # static at rest with the same force: the torques holding the arm against gravity and F
         w0 = model.base_wrench(q, 0 * v, 0 * a, external={"tool0": F})
         expected0 = model.gravity_torque(q) - model.frame_jacobian(q, "tool0")[:3].T @ F
-        assert _rel(static_torques(model, q, w0), expected0) < 1e-9
+        assert _rel(static_torques(SampleTerms(model, q), w0), expected0) < 1e-9
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
@@ -115,7 +115,7 @@ def test_dynamic_matches_the_simulators_transmitted_torque_with_friction(robot):
             world.reset(q, v)
             tau = model.gravity_torque(q) + rng.uniform(-20, 20, model.nq)
             r = world.step(tau, lambda vel: np.full(model.nq, 4.0))
-            est = dynamic_torques(model, q, v, r.a, r.base_wrench)
+            est = dynamic_torques(SampleTerms(model, q), r.base_wrench, v, r.a)
             assert _rel(est, r.transmitted) < 1e-8
             assert np.abs(est - tau).max() > 3.0  # friction (4 N·m) and rotor inertia are not in it
     finally:
@@ -163,10 +163,10 @@ def test_proximal_only_distal_masses_and_payload_do_not_matter():
     q = _random_q(true, rng)
     w = true.base_wrench(q, np.zeros(5), np.zeros(5))
     nominal = _model("puma550")
-    assert _rel(static_torques(nominal, q, w), true.gravity_torque(q)) < 1e-9
+    assert _rel(static_torques(SampleTerms(nominal, q), w), true.gravity_torque(q)) < 1e-9
     wrong = _model("puma550")
     wrong.set_link_inertia("link_2", 25.0, [-0.1, 0.2, 0.0], [0.2, 0, 0, 0.5, 0, 0.5])
-    err = static_torques(wrong, q, w) - true.gravity_torque(q)
+    err = static_torques(SampleTerms(wrong, q), w) - true.gravity_torque(q)
     assert np.abs(err[:2]).max() < 1e-9 and np.abs(err[2:]).max() > 0.1
 
 
@@ -207,7 +207,7 @@ def test_tare_is_exact_for_the_moving_joint_and_its_kinematic_form_removes_offse
     for off in (np.zeros(6), offset):
         est = TorqueEstimator(model, EstimatorConfig(mode="tare"))
         est.update(0.0, q0, model.base_wrench(q0, z, z) + off)  # the tare: first sample
-        bias = static_torques(model, q0, model.base_wrench(q0, z, z) + off) - model.gravity_torque(q0)
+        bias = static_torques(SampleTerms(model, q0), model.base_wrench(q0, z, z) + off) - model.gravity_torque(q0)
         for dq in (0.001, 0.01, 0.1):
             q = q0 + np.array([0, 0, dq, 0, 0])
             tau = est.update(dq, q, model.base_wrench(q, z, z) + off).torque
@@ -217,7 +217,7 @@ def test_tare_is_exact_for_the_moving_joint_and_its_kinematic_form_removes_offse
         q = q0 + np.array([0, 0, 0.05, 0, 0])
         w = model.base_wrench(q, z, z) + off
         tau = est.update(1.0, q, w).torque
-        assert np.allclose(tau, tare_torques(torque_map(model, q), w, est.tare_state.wrench))
+        assert np.allclose(tau, tare_torques(SampleTerms(model, q), w, est.tare_state.wrench))
         assert tau[2] == pytest.approx(model.gravity_torque(q)[2] - model.gravity_torque(q0)[2], abs=1e-9)
         assert tau[0] == pytest.approx(0.0, abs=1e-9)
 
@@ -244,5 +244,6 @@ def test_residual_form_equals_the_literal_proximal_load_form(robot):
         q = _random_q(model, rng)
         v, a = rng.normal(size=model.nq), rng.normal(size=model.nq)
         w = rng.normal(size=6) * 50  # any reading, not only consistent ones
-        assert _rel(dynamic_torques(model, q, v, a, w), proximal_form_torques(model, q, w, v, a)) < 1e-9
-        assert _rel(static_torques(model, q, w), proximal_form_torques(model, q, w)) < 1e-9
+        terms = SampleTerms(model, q)
+        assert _rel(dynamic_torques(terms, w, v, a), proximal_form_torques(model, q, w, v, a)) < 1e-9
+        assert _rel(static_torques(terms, w), proximal_form_torques(model, q, w)) < 1e-9

@@ -1,14 +1,18 @@
 """One URDF -> Pinocchio model of an arm standing on a base force/torque sensor.
 
-This is the only place where basesense computes kinematics and rigid-body dynamics. Everything is
-expressed in the sensor frame (the URDF link ``base_ft_sensor`` by default): positions in m, wrenches
-as (force [N], moment [N·m]) about the sensor centre, joint torques in N·m.
+This package (this module and :mod:`arm_description.chain`) is the only place where basesense
+computes kinematics and rigid-body dynamics. Everything is expressed in the sensor frame (the URDF
+link ``base_ft_sensor`` by default): positions in m, wrenches as (force [N], moment [N·m]) about the
+sensor centre, joint torques in N·m.
 
 Conventions (thesis chapter 2.2.2):
 - ``base_wrench`` is the wrench the arm exerts ON the sensor, W_b of eq 2.5; the sensor exerts -W_b
   on the arm (eq 2.7, w_0->1 = -w_base).
 - A serial chain of revolute joints from the sensor to the tip; fixed joints are merged into their
   parent bodies (Pinocchio does this), so frames such as ``tool0`` stay available.
+
+Per sample the model is Pinocchio's; over N samples at once (``*_batch``, :meth:`ArmModel.chain`) the
+same chain is evaluated by the vectorised numpy recursions of :mod:`arm_description.chain`.
 """
 from __future__ import annotations
 
@@ -18,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+
+from arm_description.chain import Chain
 
 SENSOR_FRAME = "base_ft_sensor"
 
@@ -99,6 +105,7 @@ class ArmModel:
 
     @classmethod
     def from_urdf(cls, path: str | Path, sensor_frame: str = SENSOR_FRAME) -> "ArmModel":
+        """The model of the URDF file ``path`` (FileNotFoundError if there is none)."""
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"URDF file not found: {path}")
@@ -136,10 +143,12 @@ class ArmModel:
 
     @property
     def nq(self) -> int:
+        """Number of joints (= configuration size: revolute joints only)."""
         return self.model.nq
 
     @property
     def gravity(self) -> np.ndarray:
+        """(3,) m/s², gravity of the fixed-base model in world (URDF root) axes."""
         return np.array(self.model.gravity.linear)
 
     def link_masses(self) -> np.ndarray:
@@ -168,6 +177,7 @@ class ArmModel:
 
     # ---------------------------------------------------------------- kinematics
     def _sensor_inverse(self) -> pin.SE3:
+        # valid after any forward kinematics of self.data (the sensor does not move with q)
         return self.data.oMf[self._sensor_id].inverse()
 
     def joint_frames(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -203,57 +213,51 @@ class ArmModel:
         R = self._sensor_inverse().rotation
         return np.vstack([R @ J[:3], R @ J[3:]])
 
+    def sensor_from_world(self) -> pin.SE3:
+        """The placement mapping world (URDF root) coordinates to sensor-frame coordinates (constant:
+        the sensor is fixed to the world; e.g. gravity in sensor axes is its rotation times ``gravity``)."""
+        pin.forwardKinematics(self.model, self.data, pin.neutral(self.model))
+        pin.updateFramePlacements(self.model, self.data)
+        return self._sensor_inverse()
+
+    @property
+    def joint_axes(self) -> np.ndarray:
+        """(n, 3) unit axis of every joint in its own (URDF joint) frame, constant."""
+        return np.array(self._axes)
+
+    def chain(self) -> Chain:
+        """The chain's constants for vectorised kinematics and Newton-Euler over N samples at once
+        (:mod:`arm_description.chain`), read now: call it again after changing inertias or payloads."""
+        return Chain.of(self)
+
     def body_placements_batch(self, Q: np.ndarray, soa: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Vectorised forward kinematics for N configurations Q (N, n), in the sensor frame.
 
         Returns the rotation (N, n, 3, 3) and origin (N, n, 3) of every moving body's frame (the
-        frame of its joint, as in ``joint_frames``) and the unit joint axes (N, n, 3). Same numbers
-        as Pinocchio's forwardKinematics, without a Python loop over samples (identification).
+        frame of its joint, as in ``joint_frames``) and the unit joint axes (N, n, 3): Pinocchio's
+        forwardKinematics to rounding, without a Python loop over samples (:meth:`Chain.forward`).
         ``soa``: the same arrays with the sample index last, (n, 3, 3, N), (n, 3, N), (n, 3, N)
         (contiguous; the default layout is a transposed view of them).
         """
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
-        N, n = Q.shape
-        if n != self.model.nq:
-            raise ValueError(f"configurations need {self.model.nq} values per row, got {n}")
-        pin.forwardKinematics(self.model, self.data, pin.neutral(self.model))
-        pin.updateFramePlacements(self.model, self.data)
-        s_inv = self._sensor_inverse()
-        Rs = np.empty((n, 3, 3, N))
-        ps = np.empty((n, 3, N))
-        axes = np.empty((n, 3, N))
-        R_prev = p_prev = None
-        for k, jid in enumerate(range(1, self.model.njoints)):
-            X = self.model.jointPlacements[jid]
-            u = self._joint_axis(jid)
-            ux = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
-            s, c1 = np.sin(Q[:, k]), 1.0 - np.cos(Q[:, k])
-            # R = R_prev X.R (I + s [u]x + (1 - c) [u]x^2)  (Rodrigues)
-            A0 = X.rotation
-            A1 = A0 @ ux
-            A2 = A1 @ ux
-            if R_prev is None:
-                R0, p0 = s_inv.rotation, s_inv.translation
-                Rs[k] = (R0 @ A0)[:, :, None] + (R0 @ A1)[:, :, None] * s + (R0 @ A2)[:, :, None] * c1
-                ps[k] = (p0 + R0 @ X.translation)[:, None]
-                axes[k] = (R0 @ A0 @ u)[:, None]
-            else:
-                M = A0[:, :, None] + A1[:, :, None] * s + A2[:, :, None] * c1
-                # R_prev @ M, R_prev @ t, R_prev @ (X.R u) per sample (3x3: explicit sums, faster than einsum)
-                Rs[k] = R_prev[:, 0, None] * M[0] + R_prev[:, 1, None] * M[1] + R_prev[:, 2, None] * M[2]
-                t, w = X.translation, A0 @ u
-                ps[k] = p_prev + R_prev[:, 0] * t[0] + R_prev[:, 1] * t[1] + R_prev[:, 2] * t[2]
-                axes[k] = R_prev[:, 0] * w[0] + R_prev[:, 1] * w[1] + R_prev[:, 2] * w[2]
-            R_prev, p_prev = Rs[k], ps[k]
+        if Q.shape[1] != self.model.nq:
+            raise ValueError(f"configurations need {self.model.nq} values per row, got {Q.shape[1]}")
+        chain = self.chain()
+        f = chain.forward(np.ascontiguousarray(Q.T), coms=False)
+        Rs = np.stack([f.rotation(k, body.T) for k, body in enumerate(chain.bodies)])
+        ps, axes = np.stack(f.origins), np.stack(f.axes)
         if soa:
             return Rs, ps, axes
         return Rs.transpose(3, 0, 1, 2), ps.transpose(2, 0, 1), axes.transpose(2, 0, 1)
 
     def joint_frames_batch(self, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``joint_frames`` for N configurations Q (N, n): origins (N, n, 3) and unit axes (N, n, 3),
-        in the sensor frame (from ``body_placements_batch``, no Python loop over samples)."""
-        _, origins, axes = self.body_placements_batch(Q)
-        return origins, axes
+        in the sensor frame (:meth:`Chain.forward`, no Python loop over samples)."""
+        Q = np.atleast_2d(np.asarray(Q, dtype=float))
+        if Q.shape[1] != self.model.nq:
+            raise ValueError(f"configurations need {self.model.nq} values per row, got {Q.shape[1]}")
+        f = self.chain().forward(np.ascontiguousarray(Q.T), coms=False)
+        return np.stack(f.origins).transpose(2, 0, 1), np.stack(f.axes).transpose(2, 0, 1)
 
     # ------------------------------------------------------------------ dynamics
     def inverse_dynamics(self, q, v, a) -> np.ndarray:
@@ -261,9 +265,11 @@ class ArmModel:
         return pin.rnea(self.model, self.data, *(np.asarray(x, dtype=float) for x in (q, v, a))).copy()
 
     def gravity_torque(self, q) -> np.ndarray:
+        """g(q) (n,) N·m: the joint torques that hold the arm at rest in ``q`` (eq 2.6's gravity part)."""
         return pin.computeGeneralizedGravity(self.model, self.data, np.asarray(q, dtype=float)).copy()
 
     def mass_matrix(self, q) -> np.ndarray:
+        """M(q) (n, n) kg·m², the joint-space inertia matrix (symmetric, no rotor inertia)."""
         M = pin.crba(self.model, self.data, np.asarray(q, dtype=float))
         return np.triu(M) + np.triu(M, 1).T
 

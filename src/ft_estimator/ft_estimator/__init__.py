@@ -8,23 +8,24 @@ Public API::
                           parameters=load_parameters("identified.yaml"))   # parameters optional
     tau = est.output(est.update(t, q, reading))
 
-Modules: torque_map (A(q), eqs 2.10-2.11), modes (static / tare / dynamic, eqs 2.6-2.9),
-differentiation (velocity/acceleration filter), calibration (C (reading - offset)), identified
-(parameter file), pairing (stamp pairing), config (typed configuration), estimator (stateful),
-batch (the same estimate vectorised over N samples, for offline runs: ``ft_estimator.batch.estimate_batch``).
+Modules: torque_map (A(q), eqs 2.10-2.11), modes (static / tare / dynamic, eqs 2.6-2.11, each written
+once for both paths), differentiation (velocity/acceleration filter, per step and over a whole run),
+calibration (C (reading - offset)), identified (parameter file), pairing (stamp pairing), config
+(typed configuration), estimator (stateful, per sample), batch (the same modes over N samples at
+once, the model evaluated by ArmModel's vectorised chain: ``ft_estimator.batch.estimate_batch``).
 """
 from ft_estimator.calibration import Calibration
 from ft_estimator.config import EstimatorConfig
 from ft_estimator.differentiation import Differentiator, FilterConfig
 from ft_estimator.estimator import Estimate, TorqueEstimator
 from ft_estimator.identified import IdentifiedParameters, load_parameters
-from ft_estimator.modes import (MODES, dynamic_torques, proximal_form_torques, proximal_loads, static_torques,
-                                tare_torques)
+from ft_estimator.modes import (MODES, SampleTerms, Terms, dynamic_torques, mode_torques, proximal_form_torques,
+                                proximal_loads, static_torques, tare_torques)
 from ft_estimator.torque_map import project, torque_map, torque_map_from_frames
 
 __all__ = [
     "Calibration", "Differentiator", "Estimate", "EstimatorConfig", "FilterConfig", "IdentifiedParameters",
-    "MODES", "TorqueEstimator", "dynamic_torques", "load_parameters", "project", "proximal_form_torques",
-    "proximal_loads",
-    "static_torques", "tare_torques", "torque_map", "torque_map_from_frames",
+    "MODES", "SampleTerms", "Terms", "TorqueEstimator", "dynamic_torques", "load_parameters", "mode_torques",
+    "project", "proximal_form_torques", "proximal_loads", "static_torques", "tare_torques", "torque_map",
+    "torque_map_from_frames",
 ]

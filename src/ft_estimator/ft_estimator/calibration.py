@@ -40,8 +40,23 @@ class Calibration:
 
     @property
     def is_identity(self) -> bool:
+        """True for the perfect sensor (zero offset, identity matrix): the reading is the wrench."""
         return not self.offset.any() and np.array_equal(self.matrix, np.eye(6))
 
     def apply(self, reading: np.ndarray) -> np.ndarray:
         """The calibrated wrench (6,) from a raw reading (6,)."""
         return self.matrix @ (np.asarray(reading, dtype=float) - self.offset)
+
+    def apply_columns(self, raw: np.ndarray) -> np.ndarray:
+        """The calibrated wrenches (6, N) of raw readings (6, N), one sample a column (a new array).
+
+        Equal to :meth:`apply` per column to rounding (explicit sums: no BLAS threads for a 6x6).
+        """
+        if self.is_identity:
+            return raw.copy()
+        d = raw - self.offset[:, None]
+        C = self.matrix
+        out = C[:, 0, None] * d[0]
+        for m in range(1, 6):
+            out += C[:, m, None] * d[m]
+        return out

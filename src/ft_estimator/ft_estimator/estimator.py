@@ -1,9 +1,10 @@
 """The stateful estimator: one (time, joint positions, sensor reading) sample in, joint torques out.
 
-Per sample: the reading is calibrated (:mod:`ft_estimator.calibration`), A(q) is built from the URDF
-(:mod:`ft_estimator.torque_map`), the differentiator is advanced (:mod:`ft_estimator.differentiation`,
-always, so that a live switch to ``dynamic`` starts from a settled filter) and the configured mode
-is applied (:mod:`ft_estimator.modes`). The first sample is the tare (ch. 2.2.3: the arm at rest
+Per sample: the reading is calibrated (:mod:`ft_estimator.calibration`), the differentiator is
+advanced (:mod:`ft_estimator.differentiation`, always, so that a live switch to ``dynamic`` starts
+from a settled filter) and the configured mode is applied (:func:`ft_estimator.modes.mode_torques`,
+the model evaluated at the sample by :class:`ft_estimator.modes.SampleTerms`: A(q) from the URDF,
+Pinocchio's RNEA). The first sample is the tare (ch. 2.2.3: the arm at rest
 just before the motion) whatever the mode; :meth:`TorqueEstimator.tare` re-tares on request, and
 ``EstimatorConfig.retare_after`` once, on the first sample that long after the first one.
 No ROS here.
@@ -19,12 +20,13 @@ from ft_estimator.calibration import Calibration
 from ft_estimator.config import EstimatorConfig
 from ft_estimator.differentiation import Differentiator
 from ft_estimator.identified import IdentifiedParameters
-from ft_estimator.modes import static_torques, tare_torques
-from ft_estimator.torque_map import torque_map
+from ft_estimator.modes import SampleTerms, mode_torques, static_torques
 
 
 @dataclass(frozen=True)
 class Estimate:
+    """One sample's estimate and the inputs it was computed from (what :meth:`TorqueEstimator.update` returns)."""
+
     time: float  # s
     position: np.ndarray  # rad, all joints (URDF order)
     wrench: np.ndarray  # calibrated base wrench used
@@ -36,6 +38,8 @@ class Estimate:
 
 @dataclass(frozen=True)
 class Tare:
+    """The tare of ch. 2.2.3: the sample at rest just before the motion that ``tare`` mode subtracts."""
+
     time: float
     position: np.ndarray
     wrench: np.ndarray  # W_tare
@@ -103,12 +107,13 @@ class TorqueEstimator:
         if self.last is None:
             self._tare_pending = True
             return None
-        self.tare_state = self._make_tare(self.last.time, self.last.position, self.last.wrench)
+        q = self.last.position
+        self.tare_state = self._make_tare(self.last.time, q, self.last.wrench, SampleTerms(self.model, q))
         return self.tare_state
 
-    def _make_tare(self, t, q, wrench) -> Tare:
+    def _make_tare(self, t, q, wrench, terms: SampleTerms) -> Tare:
         self._tare_pending = False
-        return Tare(t, q.copy(), wrench.copy(), static_torques(self.model, q, wrench))
+        return Tare(t, q.copy(), wrench.copy(), static_torques(terms, wrench))
 
     # ------------------------------------------------------------------ per sample
     def update(self, t: float, q, reading, velocity=None) -> Estimate:
@@ -132,26 +137,14 @@ class TorqueEstimator:
         due = self._retare_at is not None and float(t) >= self._retare_at - 1e-9
         if due:
             self._retare_at = None
+        terms = SampleTerms(self.model, q)
         if self._tare_pending or due:
-            self.tare_state = self._make_tare(float(t), q, wrench)
-        A = torque_map(self.model, q)
-        tau = self._torques(A, q, v, a, wrench)
+            self.tare_state = self._make_tare(float(t), q, wrench, terms)
+        tare = self.tare_state
+        tau = mode_torques(terms, self.config.mode, self.config.remove_gravity, wrench, v, a,
+                           tare.wrench, tare.torque)
         self.last = Estimate(float(t), q, wrench, np.array(v), np.array(a), tau, self.config.mode)
         return self.last
-
-    def _torques(self, A, q, v, a, wrench) -> np.ndarray:
-        mode, remove = self.config.mode, self.config.remove_gravity
-        if mode == "tare":
-            tare = self.tare_state
-            return tare_torques(A, wrench, tare.wrench, None if remove else tare.torque)
-        zero = np.zeros(self.n)
-        if mode == "static":
-            v = a = zero
-        # tau_model + A (W - W_model) (see ft_estimator.modes); without gravity: minus g(q)
-        model_tau = self.model.inverse_dynamics(q, v, a)
-        if remove:
-            model_tau = model_tau - self.model.gravity_torque(q)
-        return model_tau + A @ (wrench - self.model.base_wrench(q, v, a))
 
     def output(self, estimate: Estimate) -> np.ndarray:
         """The torques of the configured output joints."""

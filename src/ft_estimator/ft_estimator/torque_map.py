@@ -26,10 +26,11 @@ from arm_description.model import ArmModel
 
 
 def torque_map_from_frames(origins: np.ndarray, axes: np.ndarray) -> np.ndarray:
-    """A (n, 6) from joint origins O_i (n, 3) and unit axes z_i (n, 3), both in the sensor frame."""
+    """A (n, 6) from joint origins O_i (n, 3) and unit axes z_i (n, 3), both in the sensor frame
+    (or (N, n, 6) from (N, n, 3) each: N configurations at once)."""
     origins = np.asarray(origins, dtype=float)
     axes = np.asarray(axes, dtype=float)
-    return np.hstack([np.cross(axes, origins), -axes])
+    return np.concatenate([np.cross(axes, origins), -axes], axis=-1)
 
 
 def torque_map(model: ArmModel, q: np.ndarray) -> np.ndarray:

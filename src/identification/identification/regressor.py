@@ -26,10 +26,8 @@ class WrenchRegressor:
     def __init__(self, model, space: ParameterSpace):
         self.model = model
         self.space = space
-        pin.forwardKinematics(model.model, model.data, pin.neutral(model.model))
-        pin.updateFramePlacements(model.model, model.data)
         # gravity in sensor axes (the sensor frame may be tilted with respect to the world)
-        self.gravity = model._sensor_inverse().rotation @ model.gravity
+        self.gravity = model.sensor_from_world().rotation @ model.gravity
 
     @property
     def size(self) -> int:
