@@ -28,6 +28,8 @@ from ft_estimator.calibration import Calibration, _finite
 
 @dataclass(frozen=True)
 class LinkInertia:
+    """One link's identified inertial parameters (the ``links.<name>`` entry of the file)."""
+
     mass: float  # kg
     com: np.ndarray  # (3,) m, link frame
     inertia: np.ndarray  # (6,) ixx, ixy, ixz, iyy, iyz, izz, kg·m² about the COM
@@ -35,6 +37,9 @@ class LinkInertia:
 
 @dataclass(frozen=True)
 class IdentifiedParameters:
+    """A parsed parameter file: the sensor calibration (None if the file has no ``sensor`` section)
+    and the links whose URDF inertial parameters it replaces; ``source`` names the file in errors."""
+
     calibration: Calibration | None = None
     links: dict[str, LinkInertia] = field(default_factory=dict)
     source: str = "<none>"
@@ -49,6 +54,8 @@ class IdentifiedParameters:
 
 
 def parse_parameters(doc: dict, source: str = "<dict>") -> IdentifiedParameters:
+    """The parameters of a loaded YAML document (the layout of the module docstring); ValueError
+    naming ``source`` and the field when a value is missing, not a number or out of range."""
     if doc is None:
         doc = {}
     if not isinstance(doc, dict):
@@ -83,6 +90,8 @@ def parse_parameters(doc: dict, source: str = "<dict>") -> IdentifiedParameters:
 
 
 def load_parameters(path: str | Path) -> IdentifiedParameters:
+    """The parameter file at ``path`` (FileNotFoundError if absent, ValueError if not valid YAML or
+    not in the layout of the module docstring)."""
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"parameter file not found: {path}")
