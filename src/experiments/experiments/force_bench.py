@@ -32,8 +32,7 @@ import numpy as np
 
 from experiments.twin import closed_loop
 from force_control.session import ForceSession, SessionConfig, TareWindow
-from ft_estimator.modes import tare_torques
-from ft_estimator.torque_map import torque_map
+from ft_estimator.modes import SampleTerms, tare_torques
 from experiments.paths import config_file
 from force_control.contact import DEFAULT_SIGMA, ContactEstimatorConfig
 from force_control.cycle import FORCE_LAWS, ForceCycle
@@ -210,7 +209,7 @@ class BenchStep:
         tau_est = np.zeros(bench.n)
         if k >= self.pre:
             w_tare = self.tare.wrench if self.estimate_tare == "mean" else self.w_first
-            tau_est = tare_torques(torque_map(bench.model, s.position), s.wrench, w_tare)
+            tau_est = tare_torques(SampleTerms(bench.model, s.position), s.wrench, w_tare)
         out = self.session.step(s.position, s.velocity, s.wrench, tau_est)
         if out.phase == "tare":
             return out.command
