@@ -17,5 +17,4 @@ ft_estimator:
       max_gap: 0.1              # s: longer gaps restart the filter at rest
     use_measured_velocity: false
     stamp_tolerance: 0.001      # s, below half the 8 ms sample period
-    buffer_size: 20
     parameters_file: ""         # identified parameters (identification package), empty: URDF values

@@ -17,5 +17,4 @@ ft_estimator:
       max_gap: 0.1
     use_measured_velocity: false
     stamp_tolerance: 0.001
-    buffer_size: 20
     parameters_file: ""

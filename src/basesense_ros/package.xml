@@ -3,7 +3,7 @@
 <package format="3">
   <name>basesense_ros</name>
   <version>0.1.0</version>
-  <description>ROS glue shared by the basesense nodes: parameter specs, message conversions, QoS, stamp join</description>
+  <description>ROS glue shared by the basesense nodes: parameter specs, message conversions, QoS, stamp join, lockstep answering, start when connected</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>rclpy</exec_depend>
@@ -12,6 +12,7 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <export>

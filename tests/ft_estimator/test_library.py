@@ -1,4 +1,4 @@
-"""Library pieces: differentiation filter, stamp pairing, calibration, parameter file, configuration,
+"""Library pieces: differentiation filter, calibration, parameter file, configuration,
 the stateful estimator's tare and input checks."""
 import math
 
@@ -11,9 +11,6 @@ from ft_estimator import (Calibration, Differentiator, EstimatorConfig, FilterCo
                           load_parameters)
 from ft_estimator import batch
 from ft_estimator.identified import parse_parameters
-from ft_estimator.pairing import JOINT_STATES, WRENCH, Pairer
-
-MS = 1_000_000
 
 
 @pytest.fixture(scope="module")
@@ -68,57 +65,6 @@ def test_filter_config_is_validated():
                       (dict(order=1), "order"), (dict(window=2), "window"), (dict(damping=-1), "damping")):
         with pytest.raises(ValueError, match=text):
             FilterConfig(**bad).validate()
-
-
-# ------------------------------------------------------------------ pairing
-def test_pairs_by_stamp_once_per_wrench_in_order():
-    p = Pairer(tolerance_ns=1 * MS)
-    got = []
-    for k in range(5):
-        got += p.add(JOINT_STATES, k * 8 * MS, f"js{k}")[0]
-        got += p.add(WRENCH, k * 8 * MS + 200_000, f"w{k}")[0]  # 0.2 ms later: within tolerance
-    assert [(x.stamp, x.joint_state, x.wrench) for x in got] == [
-        (k * 8 * MS + 200_000, f"js{k}", f"w{k}") for k in range(5)]
-    # wrench first, then its joint state
-    assert p.add(WRENCH, 40 * MS, "w5")[0] == []
-    assert [x.wrench for x in p.add(JOINT_STATES, 40 * MS, "js5")[0]] == ["w5"]
-    assert p.counters.pairs == 6 and p.counters.unpaired_wrenches == 0
-
-
-def test_unpaired_duplicates_and_out_of_tolerance_are_dropped_and_counted():
-    p = Pairer(tolerance_ns=1 * MS, capacity=3)
-    p.add(JOINT_STATES, 0, "js0")
-    p.add(JOINT_STATES, 8 * MS, "js1")
-    pairs, _ = p.add(WRENCH, 8 * MS, "w1")  # js0 lost its wrench
-    assert [x.joint_state for x in pairs] == ["js1"] and p.counters.unpaired_joint_states == 1
-    assert p.add(WRENCH, 8 * MS, "w1 again") == ([], "duplicate stamp 0.008000000 s on base_wrench")
-    p.add(WRENCH, 16 * MS, "w2")
-    pairs, _ = p.add(JOINT_STATES, 19 * MS, "js3")  # 3 ms off: w2 can never pair
-    assert pairs == [] and p.counters.unpaired_wrenches == 1
-    for k in range(4, 9):  # joint states without wrenches overflow the buffer of 3
-        p.add(JOINT_STATES, k * 8 * MS, f"js{k}")
-    assert len(p.topics[JOINT_STATES].buffer) == 3 and p.counters.unpaired_joint_states >= 3
-
-
-@pytest.mark.parametrize("order", ["js_first", "wrench_first"])
-def test_clock_jump_back_starts_a_new_epoch_whatever_the_arrival_order(order):
-    """A simulator reset: stamps restart at 0. Leftovers of the old epoch on the other topic are stale;
-    the new epoch pairs again, so a lockstep loop restarts instead of deadlocking."""
-    p = Pairer(tolerance_ns=0)
-    for k in range(3):
-        p.add(JOINT_STATES, k * 8 * MS, "old")
-        p.add(WRENCH, k * 8 * MS, "old")
-    assert p.counters.pairs == 3
-    if order == "js_first":
-        assert p.add(JOINT_STATES, 0, "new js")[0] == [] and p.reset_pending
-        assert p.add(WRENCH, 24 * MS, "old w")[1].startswith("stale")  # late message of the old run
-        pairs, _ = p.add(WRENCH, 0, "new w")
-    else:
-        p.add(JOINT_STATES, 24 * MS, "old js")
-        assert p.add(WRENCH, 0, "new w")[0] == [] and p.reset_pending
-        pairs, _ = p.add(JOINT_STATES, 0, "new js")
-    assert [(x.joint_state, x.wrench) for x in pairs] == [("new js", "new w")]
-    assert p.counters.resets == 1
 
 
 # ------------------------------------------------------------------ calibration and parameter file

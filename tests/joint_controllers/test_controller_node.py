@@ -130,7 +130,7 @@ def test_torque_law_waits_for_the_estimate_with_the_same_stamp_in_either_order(r
     assert rig.answered(1)
     # estimate first, then joint_states
     rig.est(16 * MS, [2.0, 0, 0, 0, 0])
-    assert rig.spin_until(lambda: 16 * MS in rig.node.estimates)
+    assert rig.spin_until(lambda: rig.node.lockstep.join.holds("estimated_joint_torque", 16 * MS))
     q = Q0 + [-0.01, 0, 0, 0, 0]
     rig.js(16 * MS, q)
     assert rig.answered(2)

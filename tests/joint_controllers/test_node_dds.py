@@ -33,8 +33,8 @@ def _set(probe, params, timeout=10.0):
 
 def test_step_tracking_live_gain_change_and_refusal(tmp_path, domain):
     DOMAIN = domain
-    # started by the probe once its own subscriptions have matched: with autostart the loop could run
-    # before them and the probe saw a later stretch (once: 'moved 0.0', the step already settled)
+    # started by the probe once its own subscriptions have matched: with autostart the loop can run
+    # before them and the probe sees a later stretch (the step already settled)
     sim = NodeProcess("arm_sim", "arm_sim", ["--ros-args", "--params-file", "config/puma550.yaml",
                                              "-p", "autostart:=false"], DOMAIN,
                       tmp_path / "arm_sim.log")
@@ -125,8 +125,8 @@ def test_torque_loop_with_the_estimator_in_lockstep(tmp_path, domain):
         subs = [probe.node.create_subscription(Float64MultiArray, "controller_state", states.append, QOS),
                 probe.node.create_subscription(JointState, "sim/joint_states",
                                                lambda m: truth.__setitem__(_ns(m.header.stamp), m.position[0]), QOS)]
-        # started once the probe's subscriptions have matched (with autostart the loop once ran 2.6 s
-        # before the probe saw sim/joint_states: 427 of 750 samples had their truth)
+        # started once the probe's subscriptions have matched (with autostart the loop can run seconds
+        # before the probe sees sim/joint_states, and most samples lack their truth)
         probe.start_lockstep(subs, {"joint_states": (1, 2), "base_wrench": (1, 1),
                                     "estimated_joint_torque": (1, 1), "effort_command": (1, 1)})
         n = 750  # 6 s of sim time: one triangle period and a bit

@@ -16,6 +16,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def ros_env(domain_id: int) -> dict:
+    """The environment of a node process on ``domain_id`` with loopback discovery."""
     env = dict(os.environ)
     env.update(ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
                PYTHONUNBUFFERED="1", RCUTILS_COLORIZED_OUTPUT="0")
@@ -23,6 +24,7 @@ def ros_env(domain_id: int) -> dict:
 
 
 def executable(package: str, name: str) -> str:
+    """The path of ``package``'s executable ``name`` in the colcon install."""
     return str(Path(get_package_prefix(package)) / "lib" / package / name)
 
 
@@ -37,14 +39,17 @@ class NodeProcess:
         self.pid = self.proc.pid
 
     def alive(self) -> bool:
+        """True while the process runs."""
         return self.proc.poll() is None
 
     def output(self) -> str:
+        """Everything the process wrote so far (stdout and stderr)."""
         if not self._log.closed:
             self._log.flush()
         return self.log_path.read_text()
 
     def stop(self) -> int:
+        """End the process by pid (SIGINT, then SIGTERM, then SIGKILL); its exit status."""
         for sig, wait in ((signal.SIGINT, 10), (signal.SIGTERM, 5), (signal.SIGKILL, 5)):
             if self.proc.poll() is not None:
                 break
@@ -59,6 +64,7 @@ class NodeProcess:
 
 
 def pid_gone(pid: int) -> bool:
+    """True when no process ``pid`` runs any more (a zombie counts as ended)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
@@ -81,6 +87,7 @@ class Probe:
         self.executor.add_node(self.node)
 
     def spin_until(self, predicate, timeout: float, step: float = 0.01) -> bool:
+        """Spin until ``predicate()`` is true (True) or ``timeout`` s pass (False)."""
         end = time.monotonic() + timeout
         while time.monotonic() < end:
             self.executor.spin_once(timeout_sec=step)
@@ -92,25 +99,15 @@ class Probe:
         """Start an arm_sim launched with ``autostart:=false`` once the loop is connected, so that no
         sample is lost at the start: every probe subscription has matched a publisher, every topic of
         ``links`` ({topic: (publishers, subscribers)}, at least) shows them in the graph, then ``settle``
-        s for the writers to match the readers the graph already shows (as ``basesense experiment``)."""
-        from std_srvs.srv import Trigger
+        s for the writers to match the readers the graph already shows (as ``basesense experiment``:
+        :func:`basesense_ros.graph_wait.start_when_connected`)."""
+        from basesense_ros.graph_wait import start_when_connected
 
-        node = self.node
-
-        def connected():
-            return (all(s.get_publisher_count() > 0 for s in subscriptions)
-                    and all(node.count_publishers(t) >= p and node.count_subscribers(t) >= n
-                            for t, (p, n) in links.items()))
-
-        assert self.spin_until(connected, timeout), f"the lockstep loop did not connect within {timeout} s"
-        self.spin_until(lambda: False, settle)
-        client = node.create_client(Trigger, "/arm_sim/start")
-        assert client.wait_for_service(timeout_sec=timeout), "arm_sim's ~/start service did not appear"
-        future = client.call_async(Trigger.Request())
-        assert self.spin_until(future.done, timeout), "/arm_sim/start did not answer"
-        assert future.result().success, future.result().message
+        start_when_connected(self.node, self.spin_until, links, matched=subscriptions, settle=settle,
+                             timeout=timeout, service_timeout=timeout)
 
     def close(self) -> None:
+        """Shut the probe's node, executor and context down."""
         self.executor.shutdown()
         self.node.destroy_node()
         rclpy.shutdown(context=self.context)

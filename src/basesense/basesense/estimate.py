@@ -118,7 +118,7 @@ def read_bag(path: Path, joint_names: list[str], js_topic: str, wrench_topic: st
     from rosbags.typesys import Stores, get_typestore
 
     from basesense_ros.messages import select
-    from ft_estimator.pairing import JOINT_STATES, WRENCH, Pairer
+    from basesense_ros.stamp_join import StampJoin
 
     typestore = get_typestore(Stores.ROS2_JAZZY)
     try:
@@ -133,7 +133,7 @@ def read_bag(path: Path, joint_names: list[str], js_topic: str, wrench_topic: st
                 raise CommandError(f"bag {path} has no topic '{topic}'; topics: {sorted(topics)}")
             if topics[topic].msgtype != kind:
                 raise CommandError(f"bag {path}: topic '{topic}' is {topics[topic].msgtype}, expected {kind}")
-        pairer = Pairer(int(round(tolerance * NS)), capacity=1000)
+        join = StampJoin((wrench_topic, js_topic), int(round(tolerance * NS)))
         pairs, skipped = [], {}
         conns = [c for c in reader.connections if c.topic in (js_topic, wrench_topic)]
         for conn, _, raw in reader.messages(connections=conns):
@@ -141,14 +141,12 @@ def read_bag(path: Path, joint_names: list[str], js_topic: str, wrench_topic: st
             stamp = msg.header.stamp.sec * NS + msg.header.stamp.nanosec
             try:
                 if conn.topic == js_topic:
-                    topic = JOINT_STATES
                     q = select(msg, "position", joint_names)
                     v = select(msg, "velocity", joint_names) if len(msg.velocity) else None
                     payload = (q, v)
                     if not np.all(np.isfinite(q)):
                         raise ValueError("non-finite joint positions")
                 else:
-                    topic = WRENCH
                     f, t = msg.wrench.force, msg.wrench.torque
                     payload = np.array([f.x, f.y, f.z, t.x, t.y, t.z])
                     if msg.header.frame_id and msg.header.frame_id != sensor_frame:
@@ -158,11 +156,11 @@ def read_bag(path: Path, joint_names: list[str], js_topic: str, wrench_topic: st
             except ValueError as err:
                 skipped.setdefault(conn.topic, []).append(str(err))
                 continue
-            new, _ = pairer.add(topic, stamp, payload)
-            if pairer.reset_pending:
+            offer = join.offer(conn.topic, stamp, payload)
+            if offer.restarted:
                 raise CommandError(f"bag {path}: stamps on {conn.topic} jump back at "
                                    f"{stamp / NS:.9f} s (two runs in one bag?)")
-            pairs += new
+            pairs += offer.joined
     finally:
         reader.close()
     for topic, reasons in skipped.items():
@@ -171,12 +169,12 @@ def read_bag(path: Path, joint_names: list[str], js_topic: str, wrench_topic: st
     if not pairs:
         raise CommandError(f"bag {path}: no joint_states/base_wrench pairs within {tolerance} s")
     stamps = np.array([p.stamp for p in pairs], dtype=np.int64)
-    velocity = [p.joint_state[1] for p in pairs]
+    velocity = [p.values[js_topic][1] for p in pairs]
     return Samples(time=[f"{s // NS}.{s % NS:09d}" for s in stamps],
                    seconds=(stamps - stamps[0]) * 1e-9,
-                   position=np.array([p.joint_state[0] for p in pairs]),
+                   position=np.array([p.values[js_topic][0] for p in pairs]),
                    velocity=None if any(v is None for v in velocity) else np.array(velocity),
-                   wrench=np.array([p.wrench for p in pairs]))
+                   wrench=np.array([p.values[wrench_topic] for p in pairs]))
 
 
 # ------------------------------------------------------------------ computation and output

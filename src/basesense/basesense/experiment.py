@@ -34,6 +34,7 @@ NODE_PACKAGES = {"arm_sim": ("arm_sim", "arm_sim"), "ft_estimator": ("ft_estimat
 
 
 def graph_for(files: dict[str, Path]) -> Graph:
+    """The graph of one run: each node of ``files`` ({node: its params file}) as its own process."""
     nodes = []
     for node, path in files.items():
         package, executable = NODE_PACKAGES[node]
@@ -43,12 +44,15 @@ def graph_for(files: dict[str, Path]) -> Graph:
 
 
 class Progress:
+    """A one-line progress display of a run's sim time (percent, speed against real time)."""
+
     def __init__(self, label: str, total: float, stream=sys.stderr):
         self.label, self.total, self.stream = label, total, stream
         self._last = 0.0
         self._start = time.monotonic()
 
     def show(self, sim_time: float, force: bool = False) -> None:
+        """Redraw the line (at most twice a second unless ``force``)."""
         now = time.monotonic()
         if not force and now - self._last < 0.5:
             return
@@ -61,27 +65,23 @@ class Progress:
         self.stream.flush()
 
     def done(self, sim_time: float) -> None:
+        """The last redraw, then a new line."""
         self.show(sim_time, force=True)
         self.stream.write("\n")
 
 
-def _connected(session: RosSession, nodes=()) -> bool:
-    """Every link of the lockstep loop is matched, so no sample can be lost at start (the
-    force_controller also reads base_wrench)."""
-    node = session.node
-    return (node.count_subscribers("joint_states") >= 3
-            and node.count_subscribers("base_wrench") >= 2 + ("force_controller" in nodes)
-            and node.count_publishers("estimated_joint_torque") >= 1
-            and node.count_subscribers("estimated_joint_torque") >= 2
-            and node.count_publishers("effort_command") >= 1
-            and node.count_subscribers("effort_command") >= 2)
+def loop_links(nodes=()) -> dict[str, tuple[int, int]]:
+    """The links of the lockstep loop, {topic: (publishers, subscribers)} at least, that must be in the
+    graph before the start so that no sample is lost: every node's readers and this process' recorder
+    (the force_controller also reads base_wrench)."""
+    return {"joint_states": (0, 3), "base_wrench": (0, 2 + ("force_controller" in nodes)),
+            "estimated_joint_torque": (1, 2), "effort_command": (1, 2)}
 
 
 # topics the lockstep loop publishes once per control period (the recorder must have them all)
 LOOP_TOPICS = ("/joint_states", "/sim/joint_states", "/base_wrench", "/estimated_joint_torque",
                "/effort_command", "/controller_state")
 CATCH_UP_TIMEOUT = 300.0  # s wall the recorder may take to write the samples it is behind by
-SETTLE = 2.0  # s wall between "every link visible in the graph" and the start (matching completes)
 ATTEMPTS = 3  # runs of one controller before an invalid start (see start_problem) is an error
 
 
@@ -165,7 +165,8 @@ def run_one(plan: RunPlan, run_dir: Path, topics: list[str] | None = None, timeo
     write every loop topic up to ``plan.duration`` (else the bag would silently end early: a run
     measured on 7 of its 10 s)."""
     from rosgraph_msgs.msg import Clock
-    from std_srvs.srv import Trigger
+
+    from basesense_ros.graph_wait import StartError, Stopped, start_when_connected
 
     files = write_params(run_dir / "params" / plan.controller, plan)
     bag = run_dir / "bags" / plan.controller
@@ -181,20 +182,14 @@ def run_one(plan: RunPlan, run_dir: Path, topics: list[str] | None = None, timeo
             try:
                 session.node.create_subscription(
                     Clock, "/clock", lambda m: clock.__setitem__(0, m.clock.sec + m.clock.nanosec * 1e-9), 100)
-                if not session.spin_until(lambda: STOP.is_set() or ((recorder.discover() or True)
-                                                                    and _connected(session, plan.params)), 60):
-                    raise CommandError(f"{plan.controller}: the lockstep loop did not connect within 60 s")
-                _stop_requested(plan, 0.0, bag)
-                session.spin_until(lambda: STOP.is_set() or ((recorder.discover() or True)
-                                                             and not recorder.waiting_for), 10)
-                _stop_requested(plan, 0.0, bag)
-                session.spin_for(SETTLE)  # let the writers match the readers the graph already shows
-                client = session.node.create_client(Trigger, "/arm_sim/start")
-                if not client.wait_for_service(timeout_sec=20):
-                    raise CommandError("arm_sim's ~/start service did not appear")
-                reply = session.call(client.call_async(Trigger.Request()), 20, "/arm_sim/start")
-                if not reply.success:
-                    raise CommandError(f"arm_sim refused to start: {reply.message}")
+                try:
+                    start_when_connected(session.node, session.spin_until, loop_links(plan.params),
+                                         poll=recorder.discover, ready=lambda: not recorder.waiting_for,
+                                         stop=STOP.is_set)
+                except Stopped:
+                    _stop_requested(plan, 0.0, bag)
+                except StartError as err:
+                    raise CommandError(f"{plan.controller}: {err}") from None
                 end = time.monotonic() + timeout
                 while clock[0] < plan.duration:
                     session.spin_once(0.05)
@@ -231,6 +226,8 @@ def _controller_node(plan: RunPlan) -> str:
 
 def run_experiment(name: str, robot: str | None, controllers: list[str] | None, seed: int, out: Path | None,
                    duration: float | None = None) -> Path:
+    """Run experiment ``name`` (each of its ``controllers``, default all) and analyse it; the run folder.
+    Every control period of the run must be in the analysis (CommandError otherwise)."""
     from experiments.catalog import CATALOG
 
     if name not in CATALOG:
@@ -291,6 +288,7 @@ def _cli(args: argparse.Namespace) -> int:
 
 
 def add_parser(subparsers) -> None:
+    """Add ``basesense experiment`` to the command line."""
     p = subparsers.add_parser("experiment", help="run a named thesis experiment in lockstep and write its run folder",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("name", nargs="?", help="experiment name (see --list)")

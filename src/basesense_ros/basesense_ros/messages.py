@@ -26,14 +26,17 @@ def time_from_ns(ns: int) -> Time:
 
 
 def from_time(stamp: Time) -> float:
+    """The stamp in seconds (float: use :func:`stamp_ns` where stamps are compared)."""
     return stamp.sec + stamp.nanosec * 1e-9
 
 
 def stamp_ns(stamp: Time) -> int:
+    """The stamp in integer nanoseconds (exact: stamps are compared and joined as these)."""
     return stamp.sec * NS + stamp.nanosec
 
 
 def joint_state(names, stamp: Time, position=(), velocity=(), effort=()) -> JointState:
+    """A sensor_msgs/JointState of ``names`` (empty fields stay empty)."""
     msg = JointState()
     msg.header.stamp = stamp
     msg.name = list(names)
@@ -44,6 +47,7 @@ def joint_state(names, stamp: Time, position=(), velocity=(), effort=()) -> Join
 
 
 def wrench_stamped(wrench: np.ndarray, frame: str, stamp: Time) -> WrenchStamped:
+    """A geometry_msgs/WrenchStamped of ``wrench`` (Fx, Fy, Fz, Mx, My, Mz) in ``frame``."""
     msg = WrenchStamped()
     msg.header.stamp = stamp
     msg.header.frame_id = frame
@@ -53,11 +57,13 @@ def wrench_stamped(wrench: np.ndarray, frame: str, stamp: Time) -> WrenchStamped
 
 
 def wrench_array(msg: WrenchStamped) -> np.ndarray:
+    """(Fx, Fy, Fz, Mx, My, Mz) of ``msg`` [N, N·m]."""
     f, m = msg.wrench.force, msg.wrench.torque
     return np.array([f.x, f.y, f.z, m.x, m.y, m.z])
 
 
 def multiarray(values, label: str = "joints") -> Float64MultiArray:
+    """A one-dimensional std_msgs/Float64MultiArray of ``values``, its dimension labelled ``label``."""
     msg = Float64MultiArray()
     data = [float(x) for x in values]
     msg.layout.dim = [MultiArrayDimension(label=label, size=len(data), stride=len(data))]

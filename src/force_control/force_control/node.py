@@ -10,14 +10,14 @@ estimate) and ``estimated_joint_torque`` (sensor_msgs/JointState effort: ft_esti
 mode with ``remove_gravity``, eqs 2.10-2.11; header.stamp = the sample's stamp). Publishes
 ``effort_command`` (std_msgs/Float64MultiArray in ``joint_order``) and ``force_state``.
 
-LOCKSTEP CONTRACT (as joint_controller's): exactly one command per joint_states sample, never two for
-the same stamp. A sample is answered once its base_wrench and its estimate with the same stamp have
-arrived too (in any order). Safety net: a sample still missing one of them after ``estimate_timeout``
-s (wall clock) is answered with the last ones received (with a warning, counted in diagnostics); the
-late message is then ignored. A stamp older than the last one answered means the time source
-restarted (arm_sim ~/reset): the session restarts (new tare) with the current parameters. A repeated
-stamp is dropped. Malformed messages (missing joints, short fields, non-finite values) are dropped
-with a throttled warning; the node keeps going.
+LOCKSTEP CONTRACT (:mod:`basesense_ros.lockstep`, shared with joint_controller): exactly one command
+per joint_states sample, never two for the same stamp. A sample is answered once its base_wrench and
+its estimate with the same stamp have arrived too (in any order). Safety net: a sample still missing
+one of them after ``estimate_timeout`` s (wall clock) is answered with the last ones used (with a
+warning, counted in diagnostics); the late message is then ignored. Time going back (arm_sim
+~/reset) restarts the session (new tare) with the current parameters. A repeated stamp is dropped.
+Malformed messages (missing joints, short fields, non-finite values) are dropped with a throttled
+warning; the node keeps going.
 
 ``force_state`` (std_msgs/Float64MultiArray): layout.dim[0].label = the field names comma-separated,
 ``STATE_FIELDS``: stamp (s), phase (0 tare, 1 force), t (s since the end of the tare), f_des (N),
@@ -36,7 +36,6 @@ from __future__ import annotations
 import math
 import sys
 import time
-from collections import OrderedDict
 from dataclasses import replace
 
 import numpy as np
@@ -49,6 +48,7 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from arm_description import urdf_path
 from arm_description.model import ArmModel
 from basesense_ros import messages as m
+from basesense_ros.lockstep import Lockstep
 from basesense_ros.params import ParamSet
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
@@ -56,7 +56,7 @@ from force_control import config as fc
 from force_control.session import ForceSession
 
 STATE_FIELDS = ("stamp", "phase", "t", "f_des", "f_meas", "command", "tau_des", "tau_est", "q", "stopped", "limited")
-KEEP = 200  # pending samples / early messages remembered
+JOINT_STATES, WRENCH, ESTIMATE = "joint_states", "base_wrench", "estimated_joint_torque"
 
 
 def parse_joint_states(msg: JointState, names: list[str]) -> tuple[np.ndarray, np.ndarray | None]:
@@ -70,6 +70,7 @@ def parse_joint_states(msg: JointState, names: list[str]) -> tuple[np.ndarray, n
 
 
 def parse_wrench(msg: WrenchStamped) -> np.ndarray:
+    """The wrench of ``msg`` as (force, torque) [N, N·m]; ValueError if not finite."""
     w = m.wrench_array(msg)
     if not np.all(np.isfinite(w)):
         raise ValueError(f"base_wrench holds non-finite values {w.tolist()}")
@@ -77,6 +78,7 @@ def parse_wrench(msg: WrenchStamped) -> np.ndarray:
 
 
 def parse_estimate(msg: JointState, names: list[str]) -> np.ndarray:
+    """The estimated torques of ``names`` [N·m]; ValueError naming the problem."""
     tau = m.select(msg, "effort", names)
     if not np.all(np.isfinite(tau)):
         raise ValueError(f"estimated_joint_torque.effort holds non-finite values {tau.tolist()}")
@@ -84,6 +86,10 @@ def parse_estimate(msg: JointState, names: list[str]) -> np.ndarray:
 
 
 class ForceControllerNode(Node):
+    """The ``force_controller`` node (see the module docstring): a
+    :class:`~force_control.session.ForceSession` stepped once per joint_states sample, once its
+    base_wrench and estimate are in (:class:`Lockstep`)."""
+
     def __init__(self, **kwargs):
         super().__init__("force_controller", **kwargs)
         self.params = ParamSet(self, fc.base_params(), self._on_change)
@@ -94,25 +100,23 @@ class ForceControllerNode(Node):
         self.to_order = np.array([self.names.index(n) for n in self.order])
         self.joint = self.names.index(self.params["task.joint"])
         self._rule_cache: dict = {}
-        self.last_q = None
         self._check(self.params.values)  # a bad start-up combination: exit 2 with the reason
         self.session: ForceSession | None = None
         self.last_stamp = None  # ns of the last sample answered
         self.last_wrench = None
         self.last_est = None
-        self.pending: OrderedDict[int, dict] = OrderedDict()  # stamp -> {"js", "wrench", "est", "since"}
+        self.lockstep = Lockstep([WRENCH, ESTIMATE])
         self.answered = 0
         self.dropped = 0
         self.timeouts = 0
-        self.timed_out: set[int] = set()
         self.stop_reason = ""
         qos = loop_qos()
         self.pub_cmd = self.create_publisher(Float64MultiArray, "effort_command", qos)
         self.pub_state = self.create_publisher(Float64MultiArray, "force_state", qos)
         self.pub_diag = self.create_publisher(DiagnosticArray, "diagnostics", 10)
-        self.create_subscription(JointState, "joint_states", self._on_joint_states, qos)
-        self.create_subscription(WrenchStamped, "base_wrench", self._on_wrench, qos)
-        self.create_subscription(JointState, "estimated_joint_torque", self._on_estimate, qos)
+        self.create_subscription(JointState, JOINT_STATES, self._on_joint_states, qos)
+        self.create_subscription(WrenchStamped, WRENCH, self._on_wrench, qos)
+        self.create_subscription(JointState, ESTIMATE, self._on_estimate, qos)
         self.create_timer(1.0, self._publish_diagnostics)
         self.create_timer(0.05, self._check_timeouts)
         self.get_logger().info(f"force_controller: {self.params['robot']} {self.params['task.joint']} law "
@@ -159,17 +163,6 @@ class ForceControllerNode(Node):
         self.dropped += 1
         self.get_logger().warn(text, throttle_duration_sec=1.0)
 
-    def _slot(self, stamp: int) -> dict | None:
-        """The pending entry of ``stamp`` (created), or None if that stamp was answered already."""
-        if stamp in self.timed_out or (self.last_stamp is not None and stamp == self.last_stamp):
-            return None
-        slot = self.pending.get(stamp)
-        if slot is None:
-            slot = self.pending[stamp] = {"since": time.monotonic()}
-            while len(self.pending) > KEEP:
-                self.pending.popitem(last=False)
-        return slot
-
     def _on_joint_states(self, msg: JointState) -> None:
         stamp = m.stamp_ns(msg.header.stamp)
         try:
@@ -177,18 +170,7 @@ class ForceControllerNode(Node):
         except ValueError as err:
             self._warn(f"dropped joint_states at {stamp * 1e-9:.6f} s: {err}")
             return
-        if (self.last_stamp is not None and stamp == self.last_stamp) or "js" in self.pending.get(stamp, {}):
-            self._warn(f"dropped a repeated joint_states sample at {stamp * 1e-9:.6f} s")
-            return
-        if self.last_stamp is not None and stamp < self.last_stamp:
-            self.get_logger().info(f"joint_states time went back to {stamp * 1e-9:.6f} s: restarting the force task")
-            self._restart(stamp)
-        slot = self._slot(stamp)
-        if slot is None:
-            return
-        slot["js"] = (q, v)
-        slot["since"] = time.monotonic()
-        self._try(stamp)
+        self._offer(JOINT_STATES, stamp, (q, v))
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
         stamp = m.stamp_ns(msg.header.stamp)
@@ -197,10 +179,7 @@ class ForceControllerNode(Node):
         except ValueError as err:
             self._warn(f"dropped base_wrench at {stamp * 1e-9:.6f} s: {err}")
             return
-        slot = self._slot(stamp)
-        if slot is not None:
-            slot["wrench"] = w
-            self._try(stamp)
+        self._offer(WRENCH, stamp, w)
 
     def _on_estimate(self, msg: JointState) -> None:
         stamp = m.stamp_ns(msg.header.stamp)
@@ -209,57 +188,47 @@ class ForceControllerNode(Node):
         except ValueError as err:
             self._warn(f"dropped estimated_joint_torque at {stamp * 1e-9:.6f} s: {err}")
             return
-        slot = self._slot(stamp)
-        if slot is not None:
-            slot["est"] = tau
-            self._try(stamp)
+        self._offer(ESTIMATE, stamp, tau)
 
-    def _try(self, stamp: int) -> None:
-        slot = self.pending.get(stamp)
-        if slot is None or not all(k in slot for k in ("js", "wrench", "est")):
-            return
-        del self.pending[stamp]
-        for old in [s for s in self.pending if s < stamp and "js" in self.pending[s]]:
-            del self.pending[old]  # superseded samples, never answered
-        self._answer(stamp, slot["js"], slot["wrench"], slot["est"])
+    def _offer(self, topic: str, stamp: int, payload) -> None:
+        """Offer one message to the lockstep answering; warn, restart and answer as it says."""
+        step = self.lockstep.offer(topic, stamp, payload, time.monotonic())
+        if step.warning:
+            self._warn(step.warning)
+        if step.restarted:
+            self.get_logger().info(f"{topic} time went back to {stamp * 1e-9:.6f} s: restarting the force task")
+            self._restart()
+        if step.lost:
+            self.get_logger().warn(f"{len(step.lost)} joint_states samples never answered (a later one had its "
+                                   "inputs first)", throttle_duration_sec=1.0)
+        for a in step.answers:
+            self._answer(a)
 
     def _check_timeouts(self) -> None:
         timeout = self.params["estimate_timeout"]
-        waiting = [(s, e) for s, e in self.pending.items() if "js" in e]
-        if timeout <= 0 or not waiting:
-            return
-        stamp, slot = waiting[0]
-        if time.monotonic() - slot["since"] < timeout:
-            return
-        missing = [k for k in ("wrench", "est") if k not in slot]
-        wrench = slot.get("wrench", self.last_wrench)
-        est = slot.get("est", self.last_est)
-        del self.pending[stamp]
-        self.timeouts += 1
-        self.timed_out.add(stamp)
-        while len(self.timed_out) > KEEP:
-            self.timed_out.discard(min(self.timed_out))
-        self.get_logger().warn(f"no {' and no '.join(missing)} for the sample at {stamp * 1e-9:.6f} s after "
-                               f"{timeout:g} s: answered with the last ones received", throttle_duration_sec=1.0)
-        if wrench is None or est is None:
-            wrench = np.zeros(6) if wrench is None else wrench
-            est = np.zeros(len(self.names)) if est is None else est
-        self._answer(stamp, slot["js"], wrench, est)
+        for a in self.lockstep.expire(time.monotonic(), timeout):
+            self.timeouts += 1
+            self.get_logger().warn(f"no {' and no '.join(a.missing)} for the sample at {a.stamp * 1e-9:.6f} s "
+                                   f"after {timeout:g} s: answered with the last ones used",
+                                   throttle_duration_sec=1.0)
+            self._answer(a)
 
-    def _restart(self, stamp: int) -> None:
+    def _restart(self) -> None:
         self.session = None
-        self.last_stamp = self.last_q = None
-        for old in [s for s in self.pending if s > stamp]:  # the old run's; the new run's inputs are kept
-            del self.pending[old]
-        self.timed_out.clear()
+        self.last_stamp = None
         self.stop_reason = ""
 
     # ------------------------------------------------------------ control
-    def _answer(self, stamp: int, js, wrench, est) -> None:
-        q, v = js
+    def _answer(self, a) -> None:
+        """Step the session on one sample (:class:`~basesense_ros.lockstep.Answer`); a missing wrench or
+        estimate (timeout) is the last one used (zeros before the first)."""
+        q, v = a.sample
+        stamp = a.stamp
+        wrench = a.inputs.get(WRENCH, np.zeros(6) if self.last_wrench is None else self.last_wrench)
+        est = a.inputs.get(ESTIMATE, np.zeros(len(self.names)) if self.last_est is None else self.last_est)
         period = self.params["control_period"]
-        if v is None:
-            v = np.zeros_like(q) if self.last_q is None else (q - self.last_q) / period
+        if v is None:  # backward difference of the positions received
+            v = np.zeros_like(q) if a.previous is None else (q - a.previous[0]) / period
         if self.session is None:
             values = self.params.values
             q_hold = q if values["hold.at_first_sample"] else np.asarray(values["hold.positions"], float)
@@ -271,7 +240,7 @@ class ForceControllerNode(Node):
                 self._publish(stamp, self.model.gravity_torque(q), None, q, est)
                 return
         out = self.session.step(q, v, wrench, est)
-        self.last_q, self.last_wrench, self.last_est = q, wrench, est
+        self.last_wrench, self.last_est = wrench, est
         if out.stopped and not self.stop_reason:
             self.stop_reason = out.reason
             self.get_logger().warn(f"force task stopped at t = {out.t:.3f} s: {out.reason}")
@@ -298,7 +267,7 @@ class ForceControllerNode(Node):
 
     def _publish_diagnostics(self) -> None:
         status = DiagnosticStatus(name="force_controller", hardware_id=self.params["robot"])
-        waiting = sum("js" in e for e in self.pending.values())
+        waiting = self.lockstep.waiting
         bad = self.dropped or waiting or self.timeouts or self.stop_reason
         status.level = DiagnosticStatus.WARN if bad else DiagnosticStatus.OK
         parts = [f"{self.dropped} messages dropped"] if self.dropped else []
@@ -320,6 +289,7 @@ class ForceControllerNode(Node):
 
 
 def main(argv=None) -> int:
+    """Run the node until shutdown (``ros2 run force_control force_controller``); the exit status."""
     return spin_main("force_controller", ForceControllerNode, argv)
 
 

@@ -10,9 +10,10 @@ Public API::
 
 Modules: torque_map (A(q), eqs 2.10-2.11), modes (static / tare / dynamic, eqs 2.6-2.11, each written
 once for both paths), differentiation (velocity/acceleration filter, per step and over a whole run),
-calibration (C (reading - offset)), identified (parameter file), pairing (stamp pairing), config
-(typed configuration), estimator (stateful, per sample), batch (the same modes over N samples at
+calibration (C (reading - offset)), identified (parameter file), config (typed
+configuration), estimator (stateful, per sample), batch (the same modes over N samples at
 once, the model evaluated by ArmModel's vectorised chain: ``ft_estimator.batch.estimate_batch``).
+The node pairs joint states and wrenches by stamp with :mod:`basesense_ros.stamp_join`.
 """
 from ft_estimator.calibration import Calibration
 from ft_estimator.config import EstimatorConfig

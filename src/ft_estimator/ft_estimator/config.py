@@ -13,7 +13,7 @@ class EstimatorConfig:
 
     ``joints``: names of the joints to report (None = all, URDF order). ``stamp_tolerance`` (s): a
     joint state and a wrench pair when their stamps differ by at most this (keep it below half the
-    sample period). ``buffer_size``: unpaired messages kept per topic while waiting for a partner.
+    sample period; the node's join holds :data:`basesense_ros.stamp_join.CAPACITY` messages per topic).
     ``use_measured_velocity``: in ``dynamic`` mode take the velocity from the input (joint_states
     velocity / CSV ``<joint>.velocity``) instead of the filter; the acceleration always comes from
     the filter. ``retare_after`` (s, 0 = never): tare once more on the first sample at least this long
@@ -27,7 +27,6 @@ class EstimatorConfig:
     filter: FilterConfig = field(default_factory=FilterConfig)
     use_measured_velocity: bool = False
     stamp_tolerance: float = 0.001
-    buffer_size: int = 20
     retare_after: float = 0.0
 
     def validate(self, joint_names: list[str]) -> None:
@@ -46,6 +45,4 @@ class EstimatorConfig:
             raise ValueError(f"stamp_tolerance must be in [0, 1] s, got {self.stamp_tolerance}")
         if not 0.0 <= self.retare_after < float("inf"):
             raise ValueError(f"retare_after must be a finite time >= 0 s (0 = never), got {self.retare_after}")
-        if self.buffer_size < 1:
-            raise ValueError(f"buffer_size must be >= 1, got {self.buffer_size}")
         self.filter.validate()

@@ -2,8 +2,8 @@
 
 Subscribes ``joint_states`` (sensor_msgs/JointState, joints matched by name) and ``base_wrench``
 (geometry_msgs/WrenchStamped, the wrench the arm exerts on the sensor in ``sensor_frame``), pairs
-them by stamp (within ``stamp_tolerance``; a short buffer of each) and publishes, exactly once per
-paired wrench sample, ``estimated_joint_torque`` (sensor_msgs/JointState: ``name`` = the estimated
+them by stamp (:class:`basesense_ros.stamp_join.StampJoin`: each wrench sample with the joint state
+closest to it within ``stamp_tolerance``) and publishes, exactly once per paired wrench sample, ``estimated_joint_torque`` (sensor_msgs/JointState: ``name`` = the estimated
 joints, ``effort`` = torque [N·m], ``position`` = the joint positions used, header.stamp = the
 wrench's stamp). A lockstep controller can therefore wait for the estimate of each sample; within
 one run of the clock a stamp is never published twice (after a clock jump backwards, e.g. a
@@ -18,7 +18,7 @@ the first sample that long after it too).
 
 Parameters (``ros2 param describe`` shows ranges and descriptions; invalid values are refused with
 the reason): robot | robot_description, sensor_frame, mode (live), remove_gravity (live), joints,
-filter.* (live), use_measured_velocity (live), stamp_tolerance (live), buffer_size, parameters_file.
+filter.* (live), use_measured_velocity (live), stamp_tolerance (live), retare_after, parameters_file.
 QoS: reliable, depth 100 for the data topics.
 """
 from __future__ import annotations
@@ -41,14 +41,15 @@ from basesense_ros.param_spec import Param
 from basesense_ros.params import ParamSet
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
+from basesense_ros.stamp_join import StampJoin
 from ft_estimator.config import EstimatorConfig
 from ft_estimator.differentiation import METHODS, FilterConfig
 from ft_estimator.estimator import TorqueEstimator
 from ft_estimator.identified import load_parameters
 from ft_estimator.modes import MODES
-from ft_estimator.pairing import JOINT_STATES, WRENCH, Pairer
 
 ALL = "all"
+JOINT_STATES, WRENCH = "joint_states", "base_wrench"  # the joined streams, named by their topics
 WARN_PERIOD = 1.0  # s between two warnings of the same kind
 
 
@@ -76,7 +77,6 @@ def base_params() -> list[Param]:
         Param("use_measured_velocity", False, "dynamic mode: velocity from joint_states instead of the filter"),
         Param("stamp_tolerance", 0.001, "max stamp difference of a joint_states/base_wrench pair "
               "(keep below half the sample period)", 0.0, 1.0, unit="s"),
-        Param("buffer_size", 20, "unpaired messages kept per topic", 1, 10000, read_only=True),
         Param("retare_after", 0.0, "tare once more on the first sample this long after the first one "
               "(the arm at rest just before the motion, ch. 2.2.3); 0 = only the first sample", 0.0, 1e6,
               unit="s", read_only=True),
@@ -86,6 +86,7 @@ def base_params() -> list[Param]:
 
 
 def joint_params(names: list[str]) -> list[Param]:
+    """The ``joints`` parameter, checked against the robot's joint ``names``."""
     def check(value):
         if list(value) == [ALL]:
             return None
@@ -101,6 +102,7 @@ def joint_params(names: list[str]) -> list[Param]:
 
 
 def estimator_config(values: dict) -> EstimatorConfig:
+    """The typed estimator configuration of the node's parameter ``values``."""
     joints = None if list(values["joints"]) == [ALL] else tuple(values["joints"])
     return EstimatorConfig(
         mode=values["mode"],
@@ -111,12 +113,14 @@ def estimator_config(values: dict) -> EstimatorConfig:
                             order=values["filter.order"], max_gap=values["filter.max_gap"]),
         use_measured_velocity=values["use_measured_velocity"],
         stamp_tolerance=values["stamp_tolerance"],
-        buffer_size=values["buffer_size"],
         retare_after=values["retare_after"],
     )
 
 
 class FtEstimatorNode(Node):
+    """The ``ft_estimator`` node (see the module docstring): a :class:`TorqueEstimator` (eqs 2.7-2.11) fed
+    each base_wrench sample joined with its joint state (:class:`StampJoin`), one estimate per sample."""
+
     def __init__(self):
         super().__init__("ft_estimator")
         self.params = ParamSet(self, base_params(), self._on_change)
@@ -128,7 +132,7 @@ class FtEstimatorNode(Node):
             parameters = load_parameters(self.params["parameters_file"])
         self.estimator = TorqueEstimator(self.model, estimator_config(self.params.values), parameters=parameters)
         cfg = self.estimator.config
-        self.pairer = Pairer(int(round(cfg.stamp_tolerance * 1e9)), cfg.buffer_size)
+        self.join = StampJoin((WRENCH, JOINT_STATES), int(round(cfg.stamp_tolerance * 1e9)))
         self.malformed = {JOINT_STATES: 0, WRENCH: 0}
         self._warned: dict[str, float] = {}
         self._suppressed: dict[str, int] = {}
@@ -163,7 +167,7 @@ class FtEstimatorNode(Node):
         self.estimator.configure(mode=config.mode, remove_gravity=config.remove_gravity, filter=config.filter,
                                  use_measured_velocity=config.use_measured_velocity,
                                  stamp_tolerance=config.stamp_tolerance)
-        self.pairer.tolerance_ns = int(round(config.stamp_tolerance * 1e9))
+        self.join.tolerance_ns = int(round(config.stamp_tolerance * 1e9))
         self.get_logger().info(f"parameters changed: {changes}")
 
     # ------------------------------------------------------------ input
@@ -208,32 +212,33 @@ class FtEstimatorNode(Node):
         self._offer(WRENCH, m.stamp_ns(msg.header.stamp), w)
 
     def _offer(self, topic: str, stamp: int, payload) -> None:
-        pairs, dropped = self.pairer.add(topic, stamp, payload)
-        if dropped:
-            self._warn(f"drop {topic}", f"dropped {topic}: {dropped}")
-        if self.pairer.reset_pending:
-            self.pairer.reset_pending = False
+        res = self.join.offer(topic, stamp, payload)
+        if res.dropped:
+            self._warn(f"drop {topic}", f"dropped {topic}: {res.dropped}")
+        if res.restarted:
             self.estimator.reset()
             self.last_stamp = None
             self.origin = None
             self.get_logger().warn(f"clock jumped back on {topic} (to {stamp * 1e-9:.6f} s): buffers, "
                                    "filter and tare restarted")
-        for pair in pairs:
-            self._estimate(pair)
+        for sample in res.joined:
+            self._estimate(sample)
 
-    def _estimate(self, pair) -> None:
-        q, v = pair.joint_state
+    def _estimate(self, sample) -> None:
+        """Estimate and publish the torques of one joined sample (wrench and joint state of one stamp)."""
+        q, v = sample.values[JOINT_STATES]
+        stamp = sample.stamp
         if self.origin is None:
-            self.origin = pair.stamp
+            self.origin = stamp
         try:
-            est = self.estimator.update((pair.stamp - self.origin) * 1e-9, q, pair.wrench, v)
+            est = self.estimator.update((stamp - self.origin) * 1e-9, q, sample.values[WRENCH], v)
         except ValueError as err:  # inputs are checked on arrival; kept so that one sample never kills the node
-            self._warn("estimate", f"no estimate for {pair.stamp * 1e-9:.9f} s: {err}")
+            self._warn("estimate", f"no estimate for {stamp * 1e-9:.9f} s: {err}")
             return
         idx = self.estimator.output_index
-        self.pub.publish(m.joint_state(self.estimator.output_names, m.time_from_ns(pair.stamp),
+        self.pub.publish(m.joint_state(self.estimator.output_names, m.time_from_ns(stamp),
                                        position=q[idx], effort=est.torque[idx]))
-        self.last_stamp = pair.stamp
+        self.last_stamp = stamp
 
     # ------------------------------------------------------------ services and diagnostics
     def _srv_tare(self, request, response):
@@ -248,7 +253,7 @@ class FtEstimatorNode(Node):
         return response
 
     def _publish_diagnostics(self) -> None:
-        c = self.pairer.counters
+        c = self.join.counters
         cfg = self.estimator.config
         status = DiagnosticStatus(name="ft_estimator", hardware_id=self.model.source)
         bad = self.malformed[JOINT_STATES] + self.malformed[WRENCH]
@@ -256,8 +261,8 @@ class FtEstimatorNode(Node):
         status.message = f"{bad} malformed messages dropped" if bad else "ok"
         tare = self.estimator.tare_state
         values = {
-            "mode": cfg.mode, "remove_gravity": str(cfg.remove_gravity), "pairs": c.pairs,
-            "unpaired_joint_states": c.unpaired_joint_states, "unpaired_wrenches": c.unpaired_wrenches,
+            "mode": cfg.mode, "remove_gravity": str(cfg.remove_gravity), "pairs": c.joined,
+            "unpaired_joint_states": c.unpaired[JOINT_STATES], "unpaired_wrenches": c.unpaired[WRENCH],
             "malformed_joint_states": self.malformed[JOINT_STATES], "malformed_wrenches": self.malformed[WRENCH],
             "duplicates": c.duplicates, "stale": c.stale, "clock_resets": c.resets,
             "last_stamp": "none" if self.last_stamp is None else f"{self.last_stamp * 1e-9:.9f}",
@@ -277,6 +282,7 @@ def _finite(values: np.ndarray, what: str, names: list[str]) -> None:
 
 
 def main(argv=None) -> int:
+    """Run the node until shutdown (``ros2 run ft_estimator ft_estimator``); the exit status."""
     return spin_main("ft_estimator", FtEstimatorNode, argv)
 
 

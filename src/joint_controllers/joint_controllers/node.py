@@ -21,17 +21,17 @@ positions outside the URDF limits are dropped whole, with a throttled warning; s
 received under another trajectory type. After a time-source restart the arm holds its new start
 position until the next setpoint.
 
-LOCKSTEP CONTRACT: exactly one command per joint_states sample, never two for the same stamp. A
-sample is answered when it arrives if no joint's law uses the estimate, otherwise once the estimate
-with the same stamp has arrived too (in either order). Safety net: a sample still without its
-estimate after ``estimate_timeout`` s (wall clock) is answered with the torque loops' integral held
-for that sample, with a warning (counted in diagnostics); a late estimate is then ignored. This
-unblocks the graph when the estimator missed a sample -- typically the first one, published by
-arm_sim's autostart before the estimator's subscriptions had matched (at rest, that first command
-is the same as with the estimate). A stamp older than the last one answered
-means the time source restarted (arm_sim ~/reset): the controllers and the trajectory restart. A
-repeated stamp is dropped. Malformed messages (missing joints, short fields, non-finite values) are
-dropped with a throttled warning; the node keeps going.
+LOCKSTEP CONTRACT (:mod:`basesense_ros.lockstep`, shared with force_controller): exactly one command
+per joint_states sample, never two for the same stamp. A sample is answered when it arrives if no
+joint's law uses the estimate, otherwise once the estimate with the same stamp has arrived too (in
+either order). Safety net: a sample still without its estimate after ``estimate_timeout`` s (wall
+clock) is answered with the torque loops' integral held for that sample, with a warning (counted in
+diagnostics); a late estimate is then ignored. This unblocks the graph when the estimator missed a
+sample -- typically the first one, published by arm_sim's autostart before the estimator's
+subscriptions had matched (at rest, that first command is the same as with the estimate). Time
+going back (arm_sim ~/reset) restarts the controllers and the trajectory. A repeated stamp is
+dropped. Malformed messages (missing joints, short fields, non-finite values) are dropped with a
+throttled warning; the node keeps going.
 
 Trajectory time is the joint_states stamp (sim time) minus the stamp of the first sample; the joints
 the trajectory does not move hold their first measured position (with their own law, default PD,
@@ -53,7 +53,6 @@ from __future__ import annotations
 
 import sys
 import time
-from collections import OrderedDict
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -65,6 +64,7 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from arm_description import urdf_path
 from arm_description.model import ArmModel
 from basesense_ros import messages as m
+from basesense_ros.lockstep import Lockstep
 from basesense_ros.params import ParamSet
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
@@ -73,10 +73,13 @@ from joint_controllers.laws import ArmController
 from joint_controllers.trajectories import SetpointStream, build
 
 FIELDS = ("desired", "actual", "error", "command", "tau_des", "tau_est")
-KEEP = 200  # estimates / pending samples remembered
+ESTIMATE = "estimated_joint_torque"
 
 
 class JointControllerNode(Node):
+    """The ``joint_controller`` node (see the module docstring): :class:`~joint_controllers.laws.ArmController`
+    (eqs 2.13-2.21) on a trajectory, answering each joint_states sample once (:class:`Lockstep`)."""
+
     def __init__(self, **kwargs):
         super().__init__("joint_controller", **kwargs)
         self.params = ParamSet(self, base_params(), self._on_change)
@@ -93,20 +96,17 @@ class JointControllerNode(Node):
         self.t0 = None  # ns, stamp of the first sample
         self.base = None
         self.last_stamp = None  # ns, last sample answered
-        self.last_q = None
-        self.estimates: OrderedDict[int, np.ndarray] = OrderedDict()
-        self.pending: OrderedDict[int, tuple] = OrderedDict()
+        self.lockstep = Lockstep([ESTIMATE])
         self.answered = 0
         self.dropped = 0
         self.timeouts = 0
         self.late_setpoints = 0  # stamped setpoints that arrived after their sample
-        self.timed_out: set[int] = set()  # stamps answered without their estimate (a late one is discarded)
         qos = loop_qos()
         self.pub_cmd = self.create_publisher(Float64MultiArray, "effort_command", qos)
         self.pub_state = self.create_publisher(Float64MultiArray, "controller_state", qos)
         self.pub_diag = self.create_publisher(DiagnosticArray, "diagnostics", 10)
         self.create_subscription(JointState, "joint_states", self._on_joint_states, qos)
-        self.create_subscription(JointState, "estimated_joint_torque", self._on_estimate, qos)
+        self.create_subscription(JointState, ESTIMATE, self._on_estimate, qos)
         self.create_subscription(JointState, "joint_setpoint", self._on_setpoint,
                                  QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.create_timer(1.0, self._publish_diagnostics)
@@ -157,40 +157,20 @@ class JointControllerNode(Node):
         except ValueError as err:
             self._warn(f"dropped joint_states at {stamp * 1e-9:.6f} s: {err}")
             return
-        if self.last_stamp is not None and stamp == self.last_stamp or stamp in self.pending:
-            self._warn(f"dropped a repeated joint_states sample at {stamp * 1e-9:.6f} s (already answered "
-                       "or waiting for its estimate)")
-            return
-        if self.last_stamp is not None and stamp < self.last_stamp:
-            self.get_logger().info(f"joint_states time went back to {stamp * 1e-9:.6f} s: restarting "
-                                   "controllers and trajectory")
-            self._restart()
         if self.last_stamp is not None and stamp > self.last_stamp:
             dt = (stamp - self.last_stamp) * 1e-9
             if abs(dt - self.params["control_period"]) > 0.01 * self.params["control_period"]:
                 self.get_logger().warn(f"joint_states arrive every {dt * 1e3:.3f} ms but control_period is "
                                        f"{self.params['control_period'] * 1e3:.3f} ms: the discrete laws use "
                                        "control_period", throttle_duration_sec=5.0)
-        if v is None:
-            v = np.zeros_like(q) if self.last_q is None else (q - self.last_q) / self.params["control_period"]
-        self.last_q = q
-        est = self.estimates.pop(stamp, None)
-        if any(self.controller.needs_estimate):
-            if est is None:
-                self.pending[stamp] = (q, v, time.monotonic())
-                while len(self.pending) > KEEP:
-                    self.pending.popitem(last=False)
-                return
-            self._answer(stamp, q, v, est)
-        else:
-            self._answer(stamp, q, v, None)
+        self._answer_all(self.lockstep.require([ESTIMATE] if any(self.controller.needs_estimate) else []))
+        self._step("joint_states", stamp, self.lockstep.offer("joint_states", stamp, (q, v), time.monotonic()))
 
     def _on_estimate(self, msg: JointState) -> None:
         stamp = m.stamp_ns(msg.header.stamp)
         need = [n for n, u in zip(self.names, self.controller.needs_estimate) if u]
-        if not need or stamp == self.last_stamp or stamp in self.timed_out:
-            self.timed_out.discard(stamp)
-            return  # nobody uses it, or its sample was already answered
+        if not need:
+            return  # nobody uses it
         try:
             part = m.select(msg, "effort", need)
             if not np.all(np.isfinite(part)):
@@ -200,15 +180,28 @@ class JointControllerNode(Node):
             return
         est = np.full(len(self.names), np.nan)
         est[[self.names.index(n) for n in need]] = part
-        if stamp in self.pending:
-            q, v, _ = self.pending.pop(stamp)
-            for old in [s for s in self.pending if s < stamp]:  # superseded, never answered
-                del self.pending[old]
-            self._answer(stamp, q, v, est)
-        else:  # its joint_states sample has not arrived yet (or belongs to a restarted run)
-            self.estimates[stamp] = est
-            while len(self.estimates) > KEEP:
-                self.estimates.popitem(last=False)
+        self._step(ESTIMATE, stamp, self.lockstep.offer(ESTIMATE, stamp, est, time.monotonic()))
+
+    def _step(self, topic: str, stamp: int, step) -> None:
+        """Act on what one message did to the lockstep answering: warn, restart, answer."""
+        if step.warning:
+            self._warn(step.warning)
+        if step.restarted:
+            self.get_logger().info(f"{topic} time went back to {stamp * 1e-9:.6f} s: restarting "
+                                   "controllers and trajectory")
+            self._restart()
+        if step.lost:
+            self.get_logger().warn(f"{len(step.lost)} joint_states samples never answered (a later one had its "
+                                   "estimate first)", throttle_duration_sec=1.0)
+        self._answer_all(step.answers)
+
+    def _answer_all(self, answers) -> None:
+        uses_estimate = any(self.controller.needs_estimate)
+        for a in answers:
+            q, v = a.sample
+            if v is None:  # backward difference of the positions received
+                v = np.zeros_like(q) if a.previous is None else (q - a.previous[0]) / self.params["control_period"]
+            self._answer(a.stamp, q, v, a.inputs.get(ESTIMATE) if uses_estimate else None, hold=bool(a.missing))
 
     def _on_setpoint(self, msg: JointState) -> None:
         if self.spec.type != "setpoint":
@@ -240,27 +233,18 @@ class JointControllerNode(Node):
             self._warn(f"dropped joint_setpoint: {err}")
 
     def _check_timeouts(self) -> None:
-        timeout = self.params["estimate_timeout"]
-        if timeout <= 0 or not self.pending:
-            return
-        stamp, (q, v, since) = next(iter(self.pending.items()))
-        if time.monotonic() - since < timeout:
-            return
-        del self.pending[stamp]
-        self.timeouts += 1
-        self.timed_out.add(stamp)
-        while len(self.timed_out) > KEEP:
-            self.timed_out.discard(min(self.timed_out))
-        self.get_logger().warn(f"no estimated_joint_torque for the sample at {stamp * 1e-9:.6f} s after "
-                               f"{timeout:g} s: answered with the torque integral held (is ft_estimator "
-                               "running? it may have missed this sample)", throttle_duration_sec=1.0)
-        self._answer(stamp, q, v, None, hold=True)
+        answers = self.lockstep.expire(time.monotonic(), self.params["estimate_timeout"])
+        for a in answers:
+            self.timeouts += 1
+            self.get_logger().warn(f"no estimated_joint_torque for the sample at {a.stamp * 1e-9:.6f} s after "
+                                   f"{self.params['estimate_timeout']:g} s: answered with the torque integral held "
+                                   "(is ft_estimator running? it may have missed this sample)",
+                                   throttle_duration_sec=1.0)
+        self._answer_all(answers)
 
     def _restart(self) -> None:
         self.controller.reset()
-        self.t0 = self.base = self.trajectory = self.last_stamp = self.last_q = None
-        self.pending.clear()
-        self.timed_out.clear()
+        self.t0 = self.base = self.trajectory = self.last_stamp = None
 
     # ------------------------------------------------------------ control
     def _answer(self, stamp: int, q: np.ndarray, v: np.ndarray, est, hold: bool = False) -> None:
@@ -313,7 +297,7 @@ class JointControllerNode(Node):
 
     def _publish_diagnostics(self) -> None:
         status = DiagnosticStatus(name="joint_controller", hardware_id=self.params["robot"])
-        waiting = len(self.pending)
+        waiting = self.lockstep.waiting
         status.level = DiagnosticStatus.WARN if (self.dropped or waiting) else DiagnosticStatus.OK
         status.message = (f"{self.dropped} messages dropped" if self.dropped else "ok") + \
             (f", {waiting} samples waiting for estimated_joint_torque" if waiting else "")
@@ -329,6 +313,7 @@ class JointControllerNode(Node):
 
 
 def main(argv=None) -> int:
+    """Run the node until shutdown (``ros2 run joint_controllers joint_controller``); the exit status."""
     return spin_main("joint_controller", JointControllerNode, argv)
 
 
