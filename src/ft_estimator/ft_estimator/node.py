@@ -264,7 +264,7 @@ class FtEstimatorNode(Node):
             "mode": cfg.mode, "remove_gravity": str(cfg.remove_gravity), "pairs": c.joined,
             "unpaired_joint_states": c.unpaired[JOINT_STATES], "unpaired_wrenches": c.unpaired[WRENCH],
             "malformed_joint_states": self.malformed[JOINT_STATES], "malformed_wrenches": self.malformed[WRENCH],
-            "duplicates": c.duplicates, "stale": c.stale, "clock_resets": c.resets,
+            "duplicates": c.duplicates, "stale": c.stale, "clock_resets": c.restarts,
             "last_stamp": "none" if self.last_stamp is None else f"{self.last_stamp * 1e-9:.9f}",
             "tare_time": "none" if tare is None else f"{tare.time + (self.origin or 0) * 1e-9:.9f}",
         }
