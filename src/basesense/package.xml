@@ -11,10 +11,12 @@
   <exec_depend>ft_estimator</exec_depend>
   <exec_depend>identification</exec_depend>
   <exec_depend>experiments</exec_depend>
+  <exec_depend>fault_injection</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <!-- from PyPI, no rosdep key: rosbags, mcap (requirements.txt pins them) -->

@@ -20,7 +20,7 @@ from .ros_env import CommandError
 
 #: Modules of the basesense package that provide subcommands, in help order.
 COMMAND_MODULES = ["run", "launch", "param", "topic", "record", "bag", "estimate", "identify", "calibrate",
-                   "experiment", "report"]
+                   "experiment", "report", "fault"]
 
 
 def build_parser() -> argparse.ArgumentParser:
