@@ -52,7 +52,9 @@ class GraphNode:
             state = Path(f"/proc/{self.pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
         except (FileNotFoundError, ProcessLookupError, IndexError):
             return False
-        return state != "Z" and [c.decode(errors="replace") for c in cmdline if c] == self.command
+        args = [c.decode(errors="replace") for c in cmdline if c]
+        # a script's interpreter (its #! line) comes before the command the launcher ran
+        return state != "Z" and args[-len(self.command):] == self.command and len(args) <= len(self.command) + 2
 
 
 def read_processes(path: Path) -> list[GraphNode]:

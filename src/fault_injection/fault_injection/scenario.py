@@ -273,5 +273,7 @@ def load_scenario(path: Path | str) -> Scenario:
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as err:
-        raise ScenarioError(f"{path}: not valid YAML: {err}") from None
+        mark = getattr(err, "problem_mark", None)
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        raise ScenarioError(f"{path}: not valid YAML{at}: {getattr(err, 'problem', None) or err}") from None
     return scenario_from_dict(data if data is not None else {}, str(path))
