@@ -22,7 +22,7 @@ def _bad(tmp_path, text):
 
 
 def test_check_prints_the_timeline_of_every_shipped_scenario(capsys):
-    files = sorted(str(p) for p in (ROOT / "config" / "faults").glob("*.yaml"))
+    files = sorted(str(p) for p in (ROOT / "config" / "faults").glob("*.yaml") if not p.name.endswith(".graph.yaml"))
     assert main(["fault", "check", *files]) == 0
     out = capsys.readouterr().out
     assert "offset-0: offset, +50 N·m on torque.z, from t = 2 s, for 1 s" in out

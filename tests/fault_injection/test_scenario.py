@@ -8,7 +8,7 @@ import pytest
 from fault_injection import ScenarioError, load_scenario, scenario_from_dict
 
 ROOT = Path(__file__).resolve().parents[2]
-FILES = sorted((ROOT / "config" / "faults").glob("*.yaml"))
+FILES = sorted(p for p in (ROOT / "config" / "faults").glob("*.yaml") if not p.name.endswith(".graph.yaml"))
 
 
 def test_the_shipped_scenarios_cover_every_class_and_read():
