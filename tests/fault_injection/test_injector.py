@@ -192,6 +192,12 @@ def test_time_is_relative_to_the_first_stamp_not_the_wall_clock():
     assert [k for k, s in enumerate(steps) if s.dropped] == IN
 
 
+def test_a_negative_stamp_is_stepped_like_any_other():
+    steps = run([fault("noise", onset=0.0, duration=math.inf, axis="force.x", size=1.0)],
+                stamps=[-5 * T + k * T for k in range(N)])
+    assert all(np.isfinite(s.wrench).all() for s in steps) and steps[0].wrench[0] != WRENCHES[0][0]
+
+
 def test_every_class_is_covered_here():
     names = {"spike", "offset", "drift", "stuck", "dropout", "nan", "out_of_range", "noise", "stale_stamp",
              "duplicate_stamp", "stray_command", "kill_node"}

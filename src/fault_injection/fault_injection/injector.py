@@ -139,7 +139,7 @@ class FaultInjector:
         elif kind == "out_of_range":
             values[axes] = fault.size
         elif kind == "noise":
-            rng = np.random.default_rng([self.scenario.seed, i, stamp])
+            rng = np.random.default_rng([self.scenario.seed, i, stamp % 2**64])  # a seed word is unsigned
             values[axes] += rng.normal(0.0, fault.size, len(axes))
         elif kind == "dropout":
             return None, values

@@ -104,7 +104,13 @@ class FaultInjectorNode(Node):
             self.injector.command_length = len(msg.data)
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
-        step = self.injector.step(m.stamp_ns(msg.header.stamp), m.wrench_array(msg))
+        try:
+            step = self.injector.step(m.stamp_ns(msg.header.stamp), m.wrench_array(msg))
+        except (ValueError, TypeError, OverflowError) as err:  # one bad message never ends the node
+            self.dropped += 1
+            self.get_logger().error(f"sample stamped {m.stamp_ns(msg.header.stamp) * 1e-9:.9f} s not relayed: {err}",
+                                    throttle_duration_sec=1.0)
+            return
         self._stray(step)
         if step.dropped:
             self.dropped += 1
