@@ -30,23 +30,6 @@ except ImportError:  # pragma: no cover - basesense without its ROS helpers
         pass
 
 
-HEADER = """basesense identification ({kind} parameters), thesis chapter {chapter}.
-robot: {urdf}
-data: {source}
-Base parameters: phi_b = K phi, each a combination of standard parameters (per link: m, m*c (link
-frame), inertia about the link origin) that the data determine; 'expression' is the readable form,
-'coefficients' the exact one. They are valid for motions of the moving joints with the fixed joints
-at the angles listed under data.fixed_joints.
-Grouped parameters suffice for: the base wrench, and the {torques} of the joints marked true under
-'determined' (their proximal chain is covered by the experiment), for such motions.
-They do not suffice for: the joints marked false (e.g. a wrist held during the experiment), poses
-with a fixed joint at another angle, or anything needing the individual link values.
-'links' is one physically plausible standard realisation (the URDF prior moved the least onto the
-identified base parameters): exact where the grouped parameters suffice, the prior elsewhere.
-'sensor.offset' is the identified sensor offset where it is separable (Fx, Fy, Mz); on Fz, Mx, My
-it is grouped with the total mass and the pedestal's first moments and only the group is known."""
-
-
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--urdf", required=True, help="robot name (puma550, titan2, testarm) or URDF path")
     p.add_argument("--input", required=True, help="CSV file or rosbag2 directory")
@@ -116,160 +99,65 @@ def _load_model(args):
         raise CommandError(str(exc)) from None
 
 
-def _read(path, model, args):
-    from identification.data import read_input
-
-    return read_input(path, model.joint_names, args.joint_states_topic, args.wrench_topic)
-
-
-def _calibration(args, ds_list):
-    """Apply --calibration to datasets in place; returns the calibration dict or None."""
-    if not args.calibration:
-        return None
-    import numpy as np
-    import yaml
-
-    try:
-        doc = yaml.safe_load(Path(args.calibration).read_text())
-        sensor = doc["sensor"]
-        C = np.asarray(sensor["calibration_matrix"], float).reshape(6, 6)
-        o = np.asarray(sensor["offset"], float).reshape(6)
-    except (OSError, KeyError, TypeError, ValueError) as exc:
-        raise CommandError(f"--calibration {args.calibration}: not a calibration file ({exc})") from None
-    for ds in ds_list:
-        if ds is not None:
-            ds.wrench = (ds.wrench - o) @ C.T
-    return {"offset": o, "calibration_matrix": C.ravel(), "source": str(args.calibration)}
-
-
 def _errors(fn):
     def wrapped(args) -> int:
         from identification.calibration import CalibrationError
         from identification.data import DataError
         from identification.lsq import RankDeficientError
+        from identification.pipeline import OptionError
 
         try:
             return fn(args)
-        except (DataError, RankDeficientError, CalibrationError) as exc:
+        except (DataError, RankDeficientError, CalibrationError, OptionError) as exc:
             raise CommandError(str(exc)) from None
     return wrapped
 
 
-def _print_summary(result, out=None) -> None:
-    out = sys.stdout if out is None else out
-    print(f"{len(result.values)} base parameters, condition number {result.lsq.condition_number:.4g} "
-          f"(unit-norm columns {result.lsq.condition_number_scaled:.4g})", file=out)
-    print(result.table(), file=out)
+def _outputs(args):
+    from identification.pipeline import Outputs
+
+    return Outputs(args.output, plot=args.plot, report=args.report)
 
 
-def _write_report(path, result, title: str) -> None:
-    lines = [f"# {title}", "", f"- robot: `{result.model.source}`", f"- data: `{result.data.get('source')}`",
-             f"- condition number: {result.lsq.condition_number:.4g} (unit-norm columns "
-             f"{result.lsq.condition_number_scaled:.4g})", "", "## Base parameters", "",
-             "| # | value | std | expression |", "|---|---|---|---|"]
-    for i, (v, s, e) in enumerate(zip(result.values, result.std, result.expressions)):
-        lines.append(f"| {i + 1} | {v:.6g} | {s:.3g} | `{e}` |")
-    if result.validation:
-        lines += ["", "## Validation", ""]
-        for key in ("rms_error", "max_error", "relative_rms_error"):
-            if key in result.validation:
-                lines.append(f"- {key}: " + ", ".join(f"{a} {v:.4g}" for a, v in result.validation[key].items()))
-    for key, det in result.determined.items():
-        lines += ["", f"## Determined by the base parameters ({key})", ""]
-        lines += [f"- {j}: {'yes' if ok else 'no (prior values)'}" for j, ok in det.items()]
-    if result.realisation:
-        lines += ["", "## Physical consistency of the realised links", "",
-                  "| link | mass [kg] | mass > 0 | inertia PD | triangle ineq. |", "|---|---|---|---|---|"]
-        for link, c in result.realisation["consistency"].items():
-            m = result.realisation["links"][link]["mass"]
-            yn = lambda b: "yes" if b else "**no**"
-            lines.append(f"| {link} | {m:.4g} | {yn(c['mass_positive'])} | {yn(c['inertia_positive_definite'])} "
-                         f"| {yn(c['triangle_inequalities'])} |")
-        lines += ["", f"Realisation: {result.realisation['method']}."]
-    Path(path).write_text("\n".join(lines) + "\n")
+def _inputs(args, **more):
+    from identification.pipeline import Inputs
+
+    return Inputs(args.input, validate=args.validate, calibration=args.calibration,
+                  joint_states_topic=args.joint_states_topic, wrench_topic=args.wrench_topic,
+                  say=lambda text: print(text, file=sys.stderr), **more)
+
+
+def _report(result, args) -> int:
+    from identification.pipeline import summary, validation_text
+
+    print(summary(result))
+    print(validation_text(result))
+    print(f"wrote {args.output}", file=sys.stderr)
+    return 0
 
 
 @_errors
 def run_mass(args) -> int:
-    from identification import mass as M
-    from identification.parameters import AXES
+    from identification.pipeline import MassOptions, StopGrouping, mass_from_files, parse_axes
 
     model = _load_model(args)
-    ds = _read(args.input, model, args)
-    vds = _read(args.validate, model, args) if args.validate else None
-    cal = _calibration(args, [ds, vds])
-    if args.axes == "all":
-        axes = None
-    elif args.axes == "moments":
-        axes = ("mx", "my")
-    else:
-        axes = tuple(a.strip().lower() for a in args.axes.split(","))
-        bad = [a for a in axes if a not in AXES]
-        if bad:
-            raise CommandError(f"--axes: unknown axes {bad}; use names from {list(AXES)}")
-    stops = M.group_stops(ds, args.stop_tolerance, args.min_stop_samples, args.settle)
-    print(f"identify mass: {len(ds)} samples -> {len(stops)} stops", file=sys.stderr)
-    result = M.identify_mass(model, stops, offsets=args.offset == "estimate", axes=axes,
-                             fixed_tolerance=args.fixed_tolerance, solver=args.solver, ridge=args.ridge,
-                             calibration=cal)
-    vstops = M.group_stops(vds, args.stop_tolerance, args.min_stop_samples, args.settle) if vds else stops
-    result.validation = M.validate_mass(result, vstops)
-    result.validation["on"] = "validation data" if vds else "identification data (no --validate)"
-    header = HEADER.format(kind="mass", chapter="4.2", urdf=model.source, source=ds.source,
-                           torques="static torques")
-    result.save(args.output, header)
-    _print_summary(result)
-    v = result.validation
-    print(f"validation ({v['on']}): RMS error Mx {v['rms_error']['mx']:.4g} My {v['rms_error']['my']:.4g} N·m, "
-          f"max Mx {v['max_error']['mx']:.4g} My {v['max_error']['my']:.4g} N·m")
-    if args.plot:
-        from identification.plots import plot_mass_validation
-
-        plot_mass_validation(v, args.plot)
-    if args.report:
-        _write_report(args.report, result, "Mass parameter identification")
-    print(f"wrote {args.output}", file=sys.stderr)
-    return 0
+    options = MassOptions(offsets=args.offset == "estimate", axes=parse_axes(args.axes, "--axes"),
+                          fixed_tolerance=args.fixed_tolerance, solver=args.solver, ridge=args.ridge)
+    grouping = StopGrouping(args.stop_tolerance, args.min_stop_samples, args.settle)
+    return _report(mass_from_files(model, _inputs(args), _outputs(args), options, grouping), args)
 
 
 @_errors
 def run_inertial(args) -> int:
-    from identification import inertial as I
+    from identification.pipeline import InertialOptions, inertial_from_files
 
     model = _load_model(args)
-    ds = _read(args.input, model, args)
-    static = _read(args.static, model, args) if args.static else None
-    vds = _read(args.validate, model, args) if args.validate else None
-    vstatic = _read(args.validate_static, model, args) if args.validate_static else None
-    cal = _calibration(args, [ds, static, vds, vstatic])
-    if vds is not None and static is not None and vstatic is None:
-        raise CommandError("--validate with --static needs --validate-static (the validation's static pass)")
-    sampling = args.sampling or ("sensor" if args.sensor_bandwidth > 0 else "zoh")
-    if sampling == "sensor" and args.sensor_bandwidth <= 0:
-        raise CommandError("--sampling sensor needs --sensor-bandwidth (Hz)")
-    result = I.identify_inertial(model, ds, static, offsets=args.offset == "estimate", l=args.l, d=args.d,
-                                 velocity=args.velocity, fixed_tolerance=args.fixed_tolerance,
-                                 solver=args.solver, ridge=args.ridge, calibration=cal,
-                                 progress=not args.no_progress, sampling=sampling,
-                                 sensor_bandwidth=args.sensor_bandwidth, delay=args.wrench_delay)
-    result.validation = I.validate_inertial(result, vds if vds is not None else ds,
-                                            vstatic if vds is not None else static, args.velocity)
-    result.validation["on"] = "validation data" if vds is not None else "identification data (no --validate)"
-    header = HEADER.format(kind="inertial", chapter="4.3", urdf=model.source, source=ds.source,
-                           torques="torques" if static is None else "motion-induced torques")
-    result.save(args.output, header)
-    _print_summary(result)
-    rel = result.validation["relative_rms_error"]
-    print(f"validation ({result.validation['on']}): RMS error relative to the measured filtered wrench: "
-          + ", ".join(f"{a} {100 * v:.2f} %" for a, v in rel.items()))
-    if args.plot:
-        from identification.plots import plot_inertial_validation
-
-        plot_inertial_validation(result.validation, args.plot)
-    if args.report:
-        _write_report(args.report, result, "Inertial parameter identification")
-    print(f"wrote {args.output}", file=sys.stderr)
-    return 0
+    options = InertialOptions(offsets=args.offset == "estimate", l=args.l, d=args.d, velocity=args.velocity,
+                              fixed_tolerance=args.fixed_tolerance, solver=args.solver, ridge=args.ridge,
+                              sampling=args.sampling, sensor_bandwidth=args.sensor_bandwidth,
+                              delay=args.wrench_delay, progress=not args.no_progress)
+    inputs = _inputs(args, static=args.static, validate_static=args.validate_static)
+    return _report(inertial_from_files(model, inputs, _outputs(args), options), args)
 
 
 def main(argv: list[str] | None = None) -> int:

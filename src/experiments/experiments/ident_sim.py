@@ -14,6 +14,7 @@ import numpy as np
 
 from experiments.twin import closed_loop
 from identification.data import Dataset
+from identification.motion import quintic_path
 
 
 def make_sim(params_file: str | None = "config/puma550.yaml", **overrides):
@@ -125,7 +126,8 @@ def track(sim, model, ref, duration: float, wn: float = 15.0, start=None) -> Dat
 
 def drive_stops(sim, model, poses: np.ndarray, samples_per_stop: int, move_time: float = 1.0,
                 settle_time: float = 0.5, wn: float = 15.0, hold: str = "servo") -> Dataset:
-    """Drive through the poses on straight joint-space lines (quintic timing) by computed torque,
+    """Drive through the poses on straight joint-space lines (the identification node's quintic,
+    :func:`identification.motion.quintic_path`) by computed torque,
     settle for ``settle_time`` s, then hold while the sensor is sampled. ``hold``: 'servo' keeps the
     controller on (it hunts by an encoder count or so, a small dynamic wrench remains), 'freeze'
     holds the torque at the model's gravity torque at the measured position (stiction holds the
@@ -140,15 +142,10 @@ def drive_stops(sim, model, poses: np.ndarray, samples_per_stop: int, move_time:
     fields = {k: TRACK_FIELDS[k] for k in rec}
     for k, target in enumerate(poses):
         start = poses[max(k - 1, 0)]
-        d = target - start
         t0 = s.time
 
-        def ref(t, t0=t0, start=start, d=d):
-            tau = np.clip((np.atleast_1d(t) - t0) / move_time, 0.0, 1.0)
-            sp = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
-            sd = (30 * tau**2 - 60 * tau**3 + 30 * tau**4) / move_time
-            sdd = (60 * tau - 180 * tau**2 + 120 * tau**3) / move_time**2
-            return start + sp[:, None] * d, sd[:, None] * d, sdd[:, None] * d
+        def ref(t, t0=t0, start=start, target=target):
+            return quintic_path(start, target, move_time, np.atleast_1d(t) - t0)
 
         moving = n_move if k else 0
         steps = moving + n_settle + samples_per_stop + cfg.command_delay

@@ -14,12 +14,15 @@ Modules:
   realize      a physically consistent per-link realisation; what the base parameters determine
   calibration  calibration matrix by rows (B.10) and the standard method (B.4)
   conventional identification from actuator torques, for comparison
-  data         Dataset, CSV and rosbag2 input/output, a streaming Recorder for nodes
+  data         Dataset, CSV and rosbag2 input/output, a SampleLog that collects a node's samples
+  motion       the node's motion program: quintic moves, segments on sample time, the two modes' runs
+  node_params  the node's parameter specs and start-up checks (pure)
+  pipeline     identify -> validate -> write the YAML -> plot -> report, shared by node and CLI
   result       Identification result and its YAML parameter file
   plots        PNG plots (Figs 4.2-4.3, 4.9)
 """
 from identification.base_params import BaseParameters, find_base_parameters
-from identification.data import Dataset, DataError, Recorder, read_bag, read_csv, read_input, write_bag, write_csv
+from identification.data import Dataset, DataError, SampleLog, read_bag, read_csv, read_input, write_bag, write_csv
 from identification.inertial import identify_inertial, validate_inertial
 from identification.lsq import RankDeficientError
 from identification.mass import Stops, group_stops, identify_mass, line_poses, thesis_poses, validate_mass
@@ -28,7 +31,7 @@ from identification.realize import apply_links, determined_torques, realise
 from identification.result import Identification, load
 
 __all__ = [
-    "BaseParameters", "find_base_parameters", "Dataset", "DataError", "Recorder", "read_bag", "read_csv",
+    "BaseParameters", "find_base_parameters", "Dataset", "DataError", "SampleLog", "read_bag", "read_csv",
     "read_input", "write_bag", "write_csv", "identify_inertial", "validate_inertial", "RankDeficientError",
     "Stops", "group_stops", "identify_mass", "line_poses", "thesis_poses", "validate_mass", "ParameterSpace",
     "apply_links", "determined_torques", "realise", "Identification", "load",

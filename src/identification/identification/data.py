@@ -1,4 +1,4 @@
-"""Samples for identification: the :class:`Dataset`, CSV files, rosbag2 bags, a streaming recorder.
+"""Samples for identification: the :class:`Dataset`, CSV files, rosbag2 bags, a :class:`SampleLog` for nodes.
 
 CSV convention (one row per sample, header line, unknown extra columns ignored):
 
@@ -77,7 +77,7 @@ class Dataset:
         return {"source": self.source, "samples": len(self), "time_span": [t0, t1], "duration": t1 - t0}
 
 
-class Recorder:
+class SampleLog:
     """Collects samples one at a time (e.g. from a node's callbacks), then gives a :class:`Dataset`."""
 
     def __init__(self, joint_names: list[str]):
