@@ -23,6 +23,12 @@ identification:
     rest_speed: 1.0e-4             # node: rad/s, "still" (0.0058 deg encoders at 8 ms: no count change)
     rest_time: 0.1                 # node: s the moving joints must be still before a stop is averaged
     reach_tolerance: 0.05          # node: rad, warn when a move ends farther than this from its setpoint
+    fit: consistent                # consistent (physical links by construction, an SDP) | lsq (unconstrained)
+    prior_weight: 0.0              # the URDF's nominal values as a weighted prior in the fit (0 = none)
+    noise: auto                    # auto | rest (measured at rest) | residual | given (noise_sigma)
+    noise_sigma: [0.5, 0.5, 0.5, 0.05, 0.05, 0.05]   # N, N·m per sample, with noise: given
+    robust: none                   # none | huber (outlying stops / samples downweighted)
+    strict: false                  # a warning fails the run (the file is still written)
     mass:
       # node: the thesis' poses (4.2.2): joints 1-3 within -270..-90, -35..85, -90..0 deg, wrist held at 0
       joints: [joint_1, joint_2, joint_3]
@@ -53,7 +59,7 @@ identification:
       static_stops: 30             # node: stops of the static pass
       l: 1.0                       # rad/s, first filter (thesis: 1)
       d: 50.0                      # rad/s, second filter (thesis: 50)
-      sampling: zoh                # zoh | point | sensor (with sensor_bandwidth)
+      sampling: point              # point (the wrench at the sample instants) | zoh | sensor (with sensor_bandwidth)
       sensor_bandwidth: 0.0        # Hz, the sensor's first-order anti-aliasing filter (0 = none/unknown)
       wrench_delay: 0.0            # s, latency of the wrench reading behind the positions
       velocity: positions          # positions (central differences) | columns (the data's own)

@@ -6,7 +6,7 @@ import yaml
 
 from ident_helpers import inertial_data
 from identification.data import read_csv, write_bag, write_csv
-from identification.mass import group_stops, identify_mass, thesis_poses
+from identification.mass import find_stops, group_stops, identify_mass, thesis_poses
 from experiments.ident_sim import make_sim, rest_stops
 
 
@@ -32,7 +32,7 @@ def test_identify_mass_csv_and_bag(tmp_path, mass_data, capsys):
     write_csv(tmp_path / "mass.csv", ds, extra={"unrelated.column": np.zeros(len(ds))})
     write_csv(tmp_path / "val.csv", vds)
     write_bag(tmp_path / "mass_bag", ds)
-    lib = identify_mass(model, group_stops(read_csv(tmp_path / "mass.csv", model.joint_names)))
+    lib = identify_mass(model, find_stops(read_csv(tmp_path / "mass.csv", model.joint_names)))
     out, png, md = tmp_path / "p.yaml", tmp_path / "p.png", tmp_path / "p.md"
     assert main(["mass", "--urdf", "puma550", "--input", str(tmp_path / "mass.csv"), "--output", str(out),
                  "--plot", str(png), "--validate", str(tmp_path / "val.csv"), "--report", str(md)]) == 0

@@ -144,11 +144,26 @@ class DoubleFilter:
         return self._fd_reg(self._fl_reg(inner))
 
     def data(self, w: np.ndarray) -> np.ndarray:
+        """((w)_l)_d of the next chunk of wrench samples (zoh: the first sample is the initial state)."""
         w = np.asarray(w, float)
         if self.sampling == "zoh" and self._first_data:
             self._first_data = False
             w = w[1:]
         return self._fd_dat(self._fl_dat(w))
+
+    def apply_transpose(self, Y: np.ndarray) -> np.ndarray:
+        """F^T Y for the data filter F = d-filter after l-filter from rest (a lower-triangular
+        Toeplitz matrix): the time-reversed filtering of Y (N, ...) with fresh filters."""
+        fl, fd = LowPass(self.l, self.dt, self.sampling), LowPass(self.d, self.dt, self.sampling)
+        return fd(fl(np.asarray(Y, float)[::-1]))[::-1]
+
+    def noise_gain(self, samples: int | None = None) -> float:
+        """RMS gain of the data filters for white noise, sqrt(sum of the squared impulse response)."""
+        n = samples or int(20.0 / (min(self.l, self.d) * self.dt)) + 10
+        impulse = np.zeros(n)
+        impulse[0] = 1.0
+        fl, fd = LowPass(self.l, self.dt, self.sampling), LowPass(self.d, self.dt, self.sampling)
+        return float(np.sqrt((fd(fl(impulse)) ** 2).sum()))
 
 
 def _settled_state(f: LowPass, x0: np.ndarray) -> np.ndarray:

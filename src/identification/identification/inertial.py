@@ -153,18 +153,32 @@ def identify_inertial(model, ds: Dataset, static: Dataset | np.ndarray | None = 
                       fixed_tolerance: float = 1e-2, solver: str = "qr", ridge: float = 0.0,
                       chunk: int = 10000, progress=None, residuals: bool = True,
                       calibration: dict | None = None, realise_links: bool = True,
-                      base: BaseParameters | None = None, sampling: str = "zoh",
-                      delay: float = 0.0, sensor_bandwidth: float = 0.0) -> Identification:
+                      base: BaseParameters | None = None, sampling: str = "point",
+                      delay: float = 0.0, sensor_bandwidth: float = 0.0, fit: str = "consistent",
+                      prior_weight: float = 0.0, noise="auto", robust: str | None = None) -> Identification:
     """Identify the inertial base parameters from one motion dataset.
 
     ``static``: the static pass (a Dataset at the same positions, or the (N, 6) wrench per sample):
     gravity and offset are then subtracted (eq 4.30) and only motion-induced parameters are
     identified. Without it, gravity and (with ``offsets``) sensor offsets stay in the regression.
-    ``progress(done, total)`` or True for a progress line on stderr. ``sampling``: 'zoh' or 'point'
-    (:mod:`identification.filters`); ``delay``: s by which the wrench reading lags the sampled
-    positions (sensor / converter latency; the simulator reads the wrench one physics step early).
+    ``progress(done, total)`` or True for a progress line on stderr. ``sampling``: 'point' (default:
+    samples of the wrench at the sample instants), 'zoh' or 'sensor' (:mod:`identification.filters`);
+    ``delay``: s by which the wrench reading lags the sampled positions (sensor / converter latency).
+
+    ``noise``: six values (N, N·m, one raw sample), 'rest' (measured where the data hold the arm at
+    rest, :func:`identification.mass.find_stops`), 'auto' (rest if the data have such stretches,
+    else residual) or 'residual'. With a noise the axes are weighted by it and the covariance is the
+    exact one of white sensor noise through the filters, (Y^T W Y)^-1 Y^T W F F^T W Y (Y^T W Y)^-1
+    (F the filters; the filtered noise is strongly correlated); otherwise by the residual variance
+    inflated by the residuals' autocorrelation time. ``robust`` 'huber': filtered samples far off the
+    fit are downweighted. ``fit``: 'consistent' (every link's pseudo-inertia positive definite,
+    :mod:`identification.consistent`) or 'lsq'; ``prior_weight``: the URDF as a weighted prior.
     """
-    from identification.realize import determined_torques, realise
+    from identification.consistent import apply_fit
+    from identification.realize import determined_torques
+    from identification.robust import huber_weights
+
+    fit_mode = fit  # the name `fit` is the least squares below
 
     if list(ds.joint_names) != list(model.joint_names):
         ds = ds.reorder(model.joint_names)
@@ -193,22 +207,45 @@ def identify_inertial(model, ds: Dataset, static: Dataset | np.ndarray | None = 
         progress = _progress_printer("identify inertial")
     if sampling == "sensor" and sensor_bandwidth <= 0:
         raise DataError("sampling 'sensor' needs the sensor's bandwidth (Hz)")
+    sigma = raw_noise(ds, noise)
     stream = FilteredStream(model, base, l, d, chunk, sampling, delay, sensor_bandwidth)
     acc = AxisLeastSquares(base.size)
-    keep = residuals and len(ds) * 6 * base.size * 8 < 4e8
+    keep = (residuals or robust) and len(ds) * 6 * base.size * 8 < 4e8
+    if robust and not keep:
+        raise DataError(f"{ds.source}: the robust fit keeps the filtered data in memory; {len(ds)} samples "
+                        "are too many (split the data)")
     kept = []
     for Y, wf in stream(ds.position, QD, ds.wrench, T, W_static, progress):
         acc.add(Y, wf)
         if keep:
             kept.append((Y, wf))
     rss = (lambda x: sum(((wf - Y @ x) ** 2).sum(axis=0) for Y, wf in kept)) if keep else None
+    gain = DoubleFilter(l, d, T, sampling, sensor_bandwidth).noise_gain()
     try:
-        fit = acc.solve(solver=solver, ridge=ridge, residuals=rss)
+        fit = acc.solve(solver=solver, ridge=ridge, residuals=rss, noise=sigma)
+        down = 0
+        if robust:
+            row_w = [np.ones(len(wf)) for _, wf in kept]
+            for _ in range(20):
+                scale = sigma * gain if sigma is not None else fit.sigma
+                new = [huber_weights(np.abs((wf - Y @ fit.x) / np.maximum(scale, 1e-300)).max(axis=1))
+                       for Y, wf in kept]
+                if all(np.allclose(a, b, rtol=1e-6) for a, b in zip(new, row_w)):
+                    break
+                row_w = new
+                acc = AxisLeastSquares(base.size)
+                for (Y, wf), w in zip(kept, row_w):
+                    acc.add(Y, wf, weights=w)
+                rss = lambda x: sum((w[:, None] * (wf - Y @ x) ** 2).sum(axis=0) for (Y, wf), w in zip(kept, row_w))
+                fit = acc.solve(solver=solver, ridge=ridge, residuals=rss, noise=sigma)
+            down = int(sum((w < 0.999).sum() for w in row_w))
     except RankDeficientError as exc:
         raise RankDeficientError(f"{exc}. Moving joints: "
                                  f"{[n for n, m in zip(model.joint_names, moving) if m]}") from None
     inflation = None
-    if residuals:
+    if sigma is not None and keep and not robust:
+        fit = noise_covariance(fit, kept, sigma, DoubleFilter(l, d, T, sampling, sensor_bandwidth))
+    elif residuals:
         if keep:
             chunks = kept
         else:  # the autocorrelation time from a prefix of the data (a second pass over all is costly)
@@ -217,7 +254,7 @@ def identify_inertial(model, ds: Dataset, static: Dataset | np.ndarray | None = 
                             None if W_static is None else W_static[:m])
         res = np.concatenate([wf - Y @ fit.x for Y, wf in chunks])
         inflation = np.array([_autocorr_time(res[:, a]) for a in range(6)])
-        fit = acc.solve(solver=solver, ridge=ridge, inflation=inflation, residuals=rss)
+        fit = acc.solve(solver=solver, ridge=ridge, inflation=inflation, residuals=rss, noise=sigma)
     data = ds.summary()
     data.update({"sample_period": T, "moving_joints": [n for n, m in zip(model.joint_names, moving) if m],
                  "fixed_joints": base.fixed_joints(model.joint_names),
@@ -235,8 +272,16 @@ def identify_inertial(model, ds: Dataset, static: Dataset | np.ndarray | None = 
                                             "sensor": "sensor's first-order filter, then l and d; first-order hold"}[sampling]},
               "solver": {"qr": "weighted least squares (QR), eq 4.34", "svd": "truncated SVD",
                          "ridge": f"ridge {ridge}"}[solver],
-              "std": "residual covariance per axis" + (", inflated by the residual autocorrelation time"
-                                                       if inflation is not None else "")}
+              "std": ("the noise through the filters (exact for white sensor noise)" if sigma is not None and keep
+                      and not robust else "the noise" if sigma is not None and inflation is None else
+                      "residual covariance per axis" + (", inflated by the residual autocorrelation time"
+                                                        if inflation is not None else ""))}
+    if sigma is not None:
+        data["noise"] = axis_dict(sigma)
+        data["noise_source"] = "given" if not isinstance(noise, str) else "measured at rest in the data"
+        data["filtered_noise"] = axis_dict(sigma * gain)
+    if robust:
+        method["robust"] = f"{robust}: {down} of {int(acc.rows[0])} filtered samples below full weight"
     rms = np.sqrt(acc.rss(fit.x) / np.maximum(acc.rows, 1))
     result = Identification("inertial", model, base, fit, data, method,
                             {"filtered": axis_dict(rms)}, calibration=calibration)
@@ -244,8 +289,56 @@ def identify_inertial(model, ds: Dataset, static: Dataset | np.ndarray | None = 
         result.data["residual_autocorrelation_samples"] = axis_dict(inflation)
     result.determined = {("torque" if structure == "full" else "motion_torque"): determined_torques(model, base)}
     if realise_links:
-        result.realisation = realise(model, base, fit.x)
+        apply_fit(result, fit_mode, prior_weight, rss or acc.rss)
     return result
+
+
+def raw_noise(ds: Dataset, noise) -> np.ndarray | None:
+    """The per-axis noise of one raw wrench sample for ``noise`` (see :func:`identify_inertial`)."""
+    from identification.mass import find_stops, stop_noise
+
+    if noise is None or (isinstance(noise, str) and noise == "residual"):
+        return None
+    if isinstance(noise, str):
+        if noise not in ("rest", "auto"):
+            raise ValueError(f"noise must be 'rest', 'auto', 'residual' or six values, got {noise!r}")
+        try:
+            sigma = stop_noise(find_stops(ds))
+        except DataError:
+            sigma = None
+        if sigma is None and noise == "rest":
+            raise DataError(f"{ds.source}: no stretch with the arm at rest to measure the sensor noise on "
+                            "(give the noise per axis, or record a rest before the motion)")
+        return sigma
+    sigma = np.asarray(noise, float).reshape(-1)
+    if sigma.size != 6 or np.any(sigma <= 0) or not np.all(np.isfinite(sigma)):
+        raise DataError(f"noise needs six positive values (fx fy fz mx my mz), got {sigma.tolist()}")
+    return sigma
+
+
+def noise_covariance(fit, kept, sigma: np.ndarray, filt: DoubleFilter):
+    """``fit`` with the covariance of white raw noise ``sigma`` through the data filters ``filt``:
+    A^-1 B A^-1, A = sum_a Y_a^T Y_a / sigma_a^2 (the weights used), B = sum_a (F^T Y_a)^T (F^T Y_a)
+    / sigma_a^2 (F lower-triangular Toeplitz, so F^T Y is the time-reversed filtering of Y)."""
+    import dataclasses
+
+    from identification.lsq import RANK_COND
+
+    Y = np.concatenate([y for y, _ in kept])  # (N, 6, r)
+    A = fit.information
+    B = np.zeros_like(A)
+    for a in range(6):
+        if not fit.rows[a]:
+            continue
+        Ft = filt.apply_transpose(Y[:, a, :])
+        B += Ft.T @ Ft / sigma[a] ** 2
+    d = np.sqrt(np.maximum(np.diag(A), 1e-300))
+    lam, V = np.linalg.eigh(A / np.outer(d, d))
+    keep = lam > lam[-1] / RANK_COND**2
+    Ainv = ((V[:, keep] / lam[keep]) @ V[:, keep].T) / np.outer(d, d)
+    cov = Ainv @ B @ Ainv
+    info = np.linalg.pinv(cov, rcond=1e-14, hermitian=True)
+    return dataclasses.replace(fit, cov=cov, std=np.sqrt(np.maximum(np.diag(cov), 0.0)), information=info)
 
 
 def filtered_prediction(result: Identification, ds: Dataset, static=None, velocity: str = "positions"):

@@ -39,6 +39,8 @@ class LsqResult:
     condition_number: float  # of the unweighted regressor (eq 4.11)
     condition_number_scaled: float  # of the unweighted regressor with unit-norm columns
     solver: str
+    information: np.ndarray | None = None  # inverse covariance of x (the weighted normal matrix)
+    noise: np.ndarray | None = None  # per-axis noise of a unit-weight row, when given (else sigma weights)
 
     @property
     def dof(self) -> int:
@@ -104,10 +106,12 @@ class AxisLeastSquares:
         return x, np.sqrt(lam[::-1]), rank
 
     def solve(self, axis_weighting: bool = True, solver: str = "qr", ridge: float = 0.0,
-              rcond: float = 1e-7, use_axes=None, inflation=None, residuals=None) -> LsqResult:
+              rcond: float = 1e-7, use_axes=None, inflation=None, residuals=None, noise=None) -> LsqResult:
         """Solve; ``solver`` 'qr' (Cholesky; error if rank deficient), 'svd' (truncated) or 'ridge'
         (``ridge`` is relative to the equilibrated normal matrix). ``residuals(x) -> rss per axis``
-        replaces the Gram-based residual sums of squares (precision on near-exact fits)."""
+        replaces the Gram-based residual sums of squares (precision on near-exact fits). ``noise``
+        (per axis, the standard deviation of a unit-weight row) weights the axes and gives the
+        covariance from the noise itself instead of the residuals (which also hold model errors)."""
         if solver not in ("qr", "svd", "ridge"):
             raise ValueError(f"solver must be qr, svd or ridge, got {solver!r}")
         r = self.r
@@ -125,11 +129,22 @@ class AxisLeastSquares:
         rss_of = residuals if residuals is not None else self.rss
         scale = np.ones(self.axes)
         dof_axis = np.maximum(self.rows - r * self.rows / max(total_rows, 1), 1.0)
+        known = None
+        if noise is not None:
+            known = np.asarray(noise, float).reshape(self.axes)
+            if np.any(~np.isfinite(known[use])) or not np.any(known[use] > 0):
+                raise ValueError(f"noise must be finite and > 0 on some axis used, got {known.tolist()}")
+            # an axis without measurable noise (rounding level) is weighted as the residuals' exact fits are
+            known = np.maximum(known, known[use].max() * 1e-6)
+            scale = np.where(use, known, 1.0)
+            axis_weighting = False
         for it in range(4 if axis_weighting else 1):
             Mw = np.einsum("a,aij->ij", use / scale**2, self.M)
             x, sv, rank = self._solve(Mw[:r, :r], Mw[:r, r], solver, ridge, rcond)
             rss = rss_of(x)
             sigma = np.sqrt(rss / dof_axis)
+            if known is not None:
+                break
             if not axis_weighting:
                 pooled = np.sqrt(rss[use].sum() / max(total_rows - r, 1))
                 sigma = np.where(use, pooled, sigma)
@@ -140,6 +155,8 @@ class AxisLeastSquares:
             scale = np.maximum(sigma, top * 1e-6)
         top = sigma[use].max()
         sigma_eff = np.maximum(sigma, top * 1e-6) if np.isfinite(top) and top > 0 else np.ones(self.axes)
+        if known is not None:
+            sigma_eff = scale
         infl = np.ones(self.axes) if inflation is None else np.asarray(inflation, float)
         Mc = np.einsum("a,aij->ij", use / (sigma_eff**2 * infl), self.M)[:r, :r]
         Ms, d = self._scaled(Mc)
@@ -151,4 +168,4 @@ class AxisLeastSquares:
             std[np.abs(V[:, ~keep]).max(axis=1) > 1e-6] = np.inf
         return LsqResult(x=x, cov=cov, std=std, sigma=sigma, rss=rss, rows=self.rows.copy(), rank=rank,
                          singular_values=sv, condition_number=cond, condition_number_scaled=cond_scaled,
-                         solver=solver)
+                         solver=solver, information=Mc, noise=known)

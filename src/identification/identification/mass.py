@@ -70,13 +70,92 @@ def group_stops(ds: Dataset, tolerance: float = 1e-3, min_samples: int = 5, sett
     if not bounds:
         raise DataError(f"{ds.source}: no stop found (no {min_samples} consecutive samples within "
                         f"{tolerance} rad); is this static data? (--stop-tolerance, --min-stop-samples)")
+    return _average(ds, [np.arange(a, b) for a, b in bounds])
+
+
+def rest_mask(ds: Dataset, rest_speed: float = 2e-3, window: float = 0.05) -> np.ndarray:
+    """Per sample: is the arm at rest? Every joint's speed, from the position change over
+    ``window`` s centred on the sample, at most ``rest_speed`` rad/s (a window, not one period, so
+    that an encoder count flickering does not read as motion)."""
+    t, Q = ds.time, ds.position
+    N = len(ds)
+    if N < 2:
+        return np.zeros(N, bool)
+    T = float(np.median(np.diff(t)))
+    w = max(1, int(round(0.5 * window / T)))
+    # the window stays inside a stretch of regular samples (a gap in time is no motion seen)
+    block = np.concatenate([[0], np.cumsum(np.diff(t) > 1.5 * T)])
+    first = np.searchsorted(block, block, side="left")
+    last = np.searchsorted(block, block, side="right") - 1
+    k = np.arange(N)
+    lo, hi = np.maximum(k - w, first), np.minimum(k + w, last)
+    speed = np.abs(Q[hi] - Q[lo]).max(axis=1) / np.maximum(t[hi] - t[lo], 1e-12)
+    return np.where(hi > lo, speed, 0.0) <= rest_speed
+
+
+def find_stops(ds: Dataset, rest_speed: float = 2e-3, min_time: float = 0.0, settle: float = 0.0,
+               window: float = 0.05, merge: float = 1e-3, min_samples: int = 5) -> Stops:
+    """Stops where the arm is at rest (:func:`rest_mask`) for at least ``min_time`` s and
+    ``min_samples`` samples, averaged
+    after dropping their first ``settle`` s (thesis 4.2.2: the arm settles, then the sensor is
+    oversampled). Moves are left out however slowly they end, so the samples of a stop hold the
+    static wrench of eq 4.7 only. Rests at the same pose (mean positions within ``merge`` rad), cut
+    by a moment of motion (a joint slipping, an arm hunting), are one stop without that moment."""
+    rest = rest_mask(ds, rest_speed, window)
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], rest.astype(int), [0]])))
+    runs = []
+    if len(ds) > 1:  # a gap in time ends a run too
+        gaps = np.flatnonzero(np.diff(ds.time) > 1.5 * float(np.median(np.diff(ds.time)))) + 1
+    else:
+        gaps = np.zeros(0, int)
+    for a, b in zip(edges[::2], edges[1::2]):
+        cuts = [a] + [int(g) for g in gaps if a < g < b] + [b]
+        runs += list(zip(cuts[:-1], cuts[1:]))
+    groups: list[list[tuple[int, int]]] = []
+    for a, b in runs:
+        if b - a < 2:
+            continue
+        if groups:
+            pa, pb = groups[-1][-1]
+            if np.abs(ds.position[a:b].mean(axis=0) - ds.position[pa:pb].mean(axis=0)).max() <= merge:
+                groups[-1].append((a, b))
+                continue
+        groups.append([(a, b)])
+    ranges = []
+    for g in groups:
+        start = int(np.searchsorted(ds.time, ds.time[g[0][0]] + settle - 1e-12))
+        pieces = [(max(a, start), b) for a, b in g if b - max(a, start) >= 1]
+        rest_time = sum(ds.time[b - 1] - ds.time[a] for a, b in g)
+        if pieces and rest_time >= min_time - 1e-9 and sum(b - a for a, b in pieces) >= max(min_samples, 2):
+            ranges.append(np.concatenate([np.arange(a, b) for a, b in pieces]))
+    if not ranges:
+        raise DataError(f"{ds.source}: no stop found (the arm never at rest, below {rest_speed:g} rad/s, for "
+                        f"{min_time:g} s and {min_samples} samples); is this static data? (--rest-speed, "
+                        "--min-stop-time, --min-stop-samples)")
+    return _average(ds, ranges)
+
+
+def labelled_stops(ds: Dataset, column: str = "stop") -> Stops:
+    """Stops by the data's own ``column`` (the identification node writes one: the index of the stop
+    each sample was averaged in, -1 elsewhere): exactly the node's stops."""
+    label = np.asarray(ds.extra[column])
+    ids = [k for k in np.unique(label) if k >= 0]
+    if not ids:
+        raise DataError(f"{ds.source}: column {column!r} marks no stop")
+    return _average(ds, [np.flatnonzero(label == k) for k in ids])
+
+
+def _average(ds: Dataset, ranges) -> Stops:
+    """Stops from the sample indices of each: mean position and wrench, count, scatter, times."""
+    Q = ds.position
     pos, wr, cnt, sc, tm = [], [], [], [], []
-    for a, b in bounds:
-        pos.append(Q[a:b].mean(axis=0))
-        wr.append(ds.wrench[a:b].mean(axis=0))
-        cnt.append(b - a)
-        sc.append(ds.wrench[a:b].std(axis=0, ddof=1) if b - a > 1 else np.zeros(6))
-        tm.append((ds.time[a], ds.time[b - 1]))
+    for idx in ranges:
+        idx = np.asarray(idx)
+        pos.append(Q[idx].mean(axis=0))
+        wr.append(ds.wrench[idx].mean(axis=0))
+        cnt.append(len(idx))
+        sc.append(ds.wrench[idx].std(axis=0, ddof=1) if len(idx) > 1 else np.zeros(6))
+        tm.append((ds.time[idx[0]], ds.time[idx[-1]]))
     return Stops(np.array(pos), np.array(wr), np.array(cnt), np.array(sc), np.array(tm),
                  list(ds.joint_names), ds.source)
 
@@ -152,13 +231,33 @@ def moving_joints(position: np.ndarray, tolerance: float) -> tuple[np.ndarray, n
     return span > tolerance, np.median(position, axis=0)
 
 
+def stop_noise(stops: Stops) -> np.ndarray | None:
+    """Per-axis noise of one sample, measured at rest: the within-stop scatter pooled over the stops
+    (None when the stops hold single samples or the readings do not scatter at all)."""
+    dof = np.maximum(stops.count - 1, 0)
+    if dof.sum() < 2:
+        return None
+    sigma = np.sqrt((dof[:, None] * stops.scatter**2).sum(axis=0) / dof.sum())
+    return sigma if np.any(sigma > 0) else None
+
+
 def identify_mass(model, stops: Stops, offsets: bool = True, axes=None, fixed_tolerance: float = 1e-3,
                   solver: str = "qr", ridge: float = 0.0, calibration: dict | None = None,
-                  realise_links: bool = True) -> Identification:
-    """Mass parameters from averaged stops. ``axes`` limits the equations (e.g. ('mx', 'my') as in
-    eq 4.12); default all six (the force rows then fix the total mass, or with ``offsets`` the
-    constant axes fix the sensor offsets)."""
-    from identification.realize import determined_torques, realise
+                  realise_links: bool = True, fit: str = "consistent", prior_weight: float = 0.0,
+                  noise="rest", robust: str | None = None) -> Identification:
+    """Mass parameters from averaged stops (eq 4.15). ``axes`` limits the equations (e.g. ('mx',
+    'my') as in eq 4.12); default all six (the force rows then fix the total mass, or with
+    ``offsets`` the constant axes fix the sensor offsets).
+
+    ``noise``: 'rest' (default) weights each axis by its noise measured at rest (:func:`stop_noise`;
+    a stop's mean has variance sigma^2 / count) and gives standard deviations from that noise;
+    'residual' weights by the fit's own residual variance per axis; or six values (N, N·m, one
+    sample). ``robust`` 'huber': stops far off the fit (a bump, a stop not at rest) are downweighted
+    (iteratively reweighted least squares). ``fit``: 'consistent' (every link's mass positive,
+    :mod:`identification.consistent`) or 'lsq'; ``prior_weight``: the URDF as a weighted prior."""
+    from identification.consistent import apply_fit
+    from identification.realize import determined_torques
+    from identification.robust import huber_weights
 
     if list(stops.joint_names) != list(model.joint_names):
         raise DataError(f"stops are for joints {stops.joint_names}, the URDF has {model.joint_names}")
@@ -176,15 +275,27 @@ def identify_mass(model, stops: Stops, offsets: bool = True, axes=None, fixed_to
                         f"need at least {need}, better several times more")
     reg = WrenchRegressor(model, space)
     G = reg.gravity_regressor(stops.position, base.independent)
-    acc = AxisLeastSquares(base.size)
-    acc.add(G, stops.wrench, weights=stops.count)
-    rss = lambda x: (stops.count[:, None] * (stops.wrench - G @ x) ** 2).sum(axis=0)
+    sigma = _noise(noise, stops)
+    weights = stops.count.astype(float)
+    rss = lambda x: (weights[:, None] * (stops.wrench - G @ x) ** 2).sum(axis=0)
     try:
-        fit = acc.solve(solver=solver, ridge=ridge, use_axes=use, residuals=rss)
+        for _ in range(20 if robust else 1):
+            acc = AxisLeastSquares(base.size)
+            acc.add(G, stops.wrench, weights=weights)
+            lsq = acc.solve(solver=solver, ridge=ridge, use_axes=use, residuals=rss, noise=sigma)
+            if not robust:
+                break
+            scale = sigma if sigma is not None else lsq.sigma
+            z = np.sqrt(stops.count)[:, None] * (stops.wrench - G @ lsq.x) / np.maximum(scale, 1e-300)
+            new = stops.count * huber_weights(np.abs(z[:, use]).max(axis=1))
+            if np.allclose(new, weights, rtol=1e-6):
+                break
+            weights = new
     except RankDeficientError as exc:
         raise RankDeficientError(f"{exc}. Moving joints: "
                                  f"{[n for n, m in zip(model.joint_names, moving) if m]}") from None
-    pred = G @ fit.x
+    fit_lsq = lsq
+    pred = G @ fit_lsq.x
     res = stops.wrench - pred
     data = {"source": stops.source, "stops": len(stops), "samples": int(stops.count.sum()),
             "samples_per_stop": {"min": int(stops.count.min()), "max": int(stops.count.max())},
@@ -199,14 +310,36 @@ def identify_mass(model, stops: Stops, offsets: bool = True, axes=None, fixed_to
               "offset": "estimated (offset columns)" if offsets else "none (readings assumed zeroed)",
               "solver": {"qr": "weighted least squares (QR), eq 4.15", "svd": "truncated SVD",
                          "ridge": f"ridge {ridge}"}[solver],
-              "weights": "stop sample count x inverse residual variance per axis"}
-    result = Identification("mass", model, base, fit, data, method,
+              "weights": ("stop sample count x inverse noise variance per axis (noise "
+                          + ("measured at rest, within the stops)" if isinstance(noise, str) else "given)")
+                          if sigma is not None else "stop sample count x inverse residual variance per axis"),
+              "std": "from the noise" if sigma is not None else "from the residuals"}
+    if robust:
+        method["robust"] = (f"{robust}: stops downweighted by their residual ({int((weights < 0.999 * stops.count).sum())}"
+                            f" of {len(stops)} below full weight)")
+    if sigma is not None:
+        data["noise"] = axis_dict(sigma)
+    result = Identification("mass", model, base, fit_lsq, data, method,
                             {"per_stop": axis_dict(np.sqrt((res**2).mean(axis=0))),
-                             "sigma_single_sample": axis_dict(fit.sigma)}, calibration=calibration)
+                             "sigma_single_sample": axis_dict(fit_lsq.sigma)}, calibration=calibration)
     result.determined = {"static_torque": determined_torques(model, base)}
     if realise_links:
-        result.realisation = realise(model, base, fit.x)
+        apply_fit(result, fit, prior_weight, rss)
     return result
+
+
+def _noise(noise, stops: Stops) -> np.ndarray | None:
+    """The per-axis noise of one sample for the weights, or None (residual weighting)."""
+    if noise is None or (isinstance(noise, str) and noise == "residual"):
+        return None
+    if isinstance(noise, str):
+        if noise != "rest":
+            raise ValueError(f"noise must be 'rest', 'residual' or six values, got {noise!r}")
+        return stop_noise(stops)
+    sigma = np.asarray(noise, float).reshape(-1)
+    if sigma.size != 6 or np.any(sigma <= 0) or not np.all(np.isfinite(sigma)):
+        raise DataError(f"noise needs six positive values (fx fy fz mx my mz), got {sigma.tolist()}")
+    return sigma
 
 
 def predict_static(result: Identification, position: np.ndarray) -> np.ndarray:

@@ -66,8 +66,8 @@ from basesense_ros.params import ParamSet
 from basesense_ros.spin import main as spin_main
 from identification.motion import NS, Plan, Program, Sample, Segment, move_duration
 from identification.recording import RunRecord, rest_report, stops_from_windows
-from identification.node_params import check_setup, declared_params
-from identification.pipeline import OptionError
+from identification.node_params import check_setup, declared_params, fit_options
+from identification.pipeline import OptionError, StrictError
 
 DEG = math.pi / 180.0
 KEEP = 400  # unpaired joint_states / base_wrench samples remembered
@@ -340,7 +340,7 @@ class IdentificationNode(Node):
         from identification.data import DataError
         from identification.lsq import RankDeficientError
 
-        if isinstance(err, (DataError, RankDeficientError, OptionError)):
+        if isinstance(err, (DataError, RankDeficientError, OptionError, StrictError)):
             return str(err)
         return f"{type(err).__name__}: {err}"
 
@@ -405,12 +405,22 @@ class IdentificationNode(Node):
             outputs.plot_title = "Live mass identification: measured vs predicted base moments"
             stops = stops_from_windows(self.record.windows["stop"], self.names, source)
             options = MassOptions(offsets=p["mass.offset"] == "estimate", axes=self.experiment.axes,
-                                  fixed_tolerance=p["mass.fixed_tolerance"], solver=p["mass.solver"])
+                                  fixed_tolerance=p["mass.fixed_tolerance"], solver=p["mass.solver"],
+                                  **fit_options(p.values, "mass"))
             live = {"settle_time": p["settle_time"], "average_time": p["mass.average_time"],
                     "planned_condition_number": self.plan.info["condition_number"],
                     "planned_stops_deg": np.round(self.plan.poses / DEG, 4),
                     "rest": rest_report(self.record.windows["stop"], self.names)}
-            samples = self.sample_log.dataset(source) if self.sample_log is not None else None
+            samples = None
+            if self.sample_log is not None:  # with the stop of each sample: basesense identify finds these stops
+                from identification.pipeline import STOP_COLUMN
+
+                samples = self.sample_log.dataset(source)
+                stamps = np.round(samples.time * NS).astype(np.int64)
+                label = np.full(len(samples), -1.0)
+                for k, window in enumerate(self.record.windows["stop"]):
+                    label[np.isin(stamps, [s.stamp for s in window])] = k
+                samples.extra[STOP_COLUMN] = label
             return identify_mass_stops(self.model, stops, outputs, options,
                                        validation_on="identification data (the stops of this run)",
                                        data_extra={"live": live}, samples=samples)
@@ -433,7 +443,7 @@ class IdentificationNode(Node):
             offsets=p["inertial.offset"] == "estimate", l=p["inertial.l"], d=p["inertial.d"],
             velocity=p["inertial.velocity"], fixed_tolerance=p["inertial.fixed_tolerance"], solver=p["inertial.solver"],
             sampling=p["inertial.sampling"], sensor_bandwidth=p["inertial.sensor_bandwidth"],
-            delay=p["inertial.wrench_delay"])
+            delay=p["inertial.wrench_delay"], **fit_options(p.values, "inertial"))
         return identify_inertial_data(self.model, ds, outputs, options, static,
                                       validation_on="identification data (the excitation of this run)",
                                       data_extra=data_extra, method_extra={"excitation": self.plan.trajectory.to_dict()})
@@ -446,8 +456,14 @@ class IdentificationNode(Node):
         summary = (f"{len(result.values)} base parameters, condition number {lsq.condition_number:.4g} "
                    f"(unit-norm columns {lsq.condition_number_scaled:.4g}); wrote {self.output}")
         extra = [str(x) for x in (self.plot_path, self.record_path) if x is not None]
-        self.get_logger().info(f"done: {summary}" + (f" (and {', '.join(extra)})" if extra else "")
-                               + "\n" + result.table())
+        from identification.pipeline import summary as details
+
+        self.get_logger().info(f"done: {summary}" + (f" (and {', '.join(extra)})" if extra else "") + "\n"
+                               + details(result))
+        for warning in result.warnings:
+            self.get_logger().warn(warning)
+        if result.warnings:
+            summary += f"; {len(result.warnings)} warning(s)"
         self._set_progress(f"done: {summary}", force=True)
         self._end(0)
 

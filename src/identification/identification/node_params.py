@@ -70,6 +70,19 @@ def node_params() -> list[Param]:
           "at 8 ms: no encoder count in rest_time)", 0.0, 10.0, unit="rad/s"),
         P("rest_time", 0.1, "how long the moved and held joints must be still before a stop is averaged", 0.0, 100.0,
           unit="s"),
+        # the fit (both modes; see basesense identify --help)
+        _choices("fit", "consistent", "consistent: least squares constrained to physical links (every link's "
+                 "pseudo-inertia positive definite; mass mode: every mass positive), the loss against the "
+                 "unconstrained fit reported; lsq: the unconstrained least squares", ("consistent", "lsq")),
+        P("prior_weight", 0.0, "weight of the URDF's nominal values as a prior in the fit (0: none)", 0.0, 1e12),
+        _choices("noise", "auto", "axis weights and standard deviations: auto (mass: the scatter within the stops; "
+                 "inertial: the samples at rest, else the residuals), rest, residual, or given (noise_sigma)",
+                 ("auto", "rest", "residual", "given")),
+        P("noise_sigma", [0.5, 0.5, 0.5, 0.05, 0.05, 0.05], "sensor noise per axis (fx fy fz mx my mz, one sample) "
+          "with noise: given", 1e-12, 1e6, length=6, unit="N, N·m"),
+        _choices("robust", "none", "huber: stops / samples far off the fit downweighted (outliers)", ("none", "huber")),
+        P("strict", False, "a warning (a parameter's std above its value, a poor condition number, a validation "
+          "error far above the noise, links that are not physical) fails the run (the file is still written)"),
         P("reach_tolerance", 0.05, "a warning when the arm ends a move farther than this from its setpoint "
           "(PD against stiction stops short by about F(0)/Kp)", 0.0, 10.0, unit="rad"),
         # mass (thesis 4.2)
@@ -110,8 +123,9 @@ def node_params() -> list[Param]:
         P("inertial.static_stops", 30, "stops of the static pass", 1, 100000),
         P("inertial.l", 1.0, "first filter bandwidth l (thesis: 1)", 1e-6, 1e6, unit="rad/s"),
         P("inertial.d", 50.0, "second filter bandwidth d (thesis: 50)", 1e-6, 1e6, unit="rad/s"),
-        _choices("inertial.sampling", "zoh", "how a wrench sample relates to the motion (see basesense "
-                 "identify inertial --help)", ("zoh", "point", "sensor")),
+        _choices("inertial.sampling", "point", "how a wrench sample relates to the motion: point (the wrench at "
+                 "the sample instants, as arm_sim and ROS drivers give it), zoh, sensor (see basesense identify "
+                 "inertial --help)", ("point", "zoh", "sensor")),
         P("inertial.sensor_bandwidth", 0.0, "the sensor's first-order filter (sampling sensor); 0 = none",
           0.0, 1e6, unit="Hz"),
         P("inertial.wrench_delay", 0.0, "latency of the wrench reading behind the positions", 0.0, 10.0, unit="s"),
@@ -244,3 +258,14 @@ def check_setup(model, values: dict):
         raise SetupError("inertial.sampling = sensor needs inertial.sensor_bandwidth (Hz) > 0")
     excitation = load_excitation(values["excitation.file"], model.nq) if values["excitation.file"] else None
     return Experiment(model, mode, values, moving, lower, upper, held, excitation=excitation)
+
+
+def fit_options(values: dict, mode: str) -> dict:
+    """The pipeline's fit options (fit, prior_weight, noise, robust, strict) from the parameters."""
+    noise = values["noise"]
+    if noise == "given":
+        noise = list(values["noise_sigma"])
+    elif noise == "auto":
+        noise = "rest" if mode == "mass" else "auto"
+    return {"fit": values["fit"], "prior_weight": values["prior_weight"], "noise": noise,
+            "robust": None if values["robust"] == "none" else values["robust"], "strict": bool(values["strict"])}

@@ -111,20 +111,36 @@ def body_parameters(model) -> np.ndarray:
 
 
 def _inertia_about_com(p: np.ndarray) -> np.ndarray:
+    """Rotational inertia about the centre of mass (parallel-axis theorem, I_c = I_o - m S(c)^T S(c))
+    for any non-zero mass, negative ones included (the algebra does not care; physics does, see
+    :func:`consistency`). With m = 0 there is no centre of mass: I_o is returned, exact only when
+    the first moments are zero too."""
     m = p[0]
     I_o = np.array([[p[4], p[5], p[7]], [p[5], p[6], p[8]], [p[7], p[8], p[9]]])
-    if m <= 0:
+    if m == 0:
         return I_o
     c = p[1:4] / m
     return I_o - m * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
 
 
 def to_link_inertial(p: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
-    """(mass, com (3,), inertia about the COM as [ixx, ixy, ixz, iyy, iyz, izz]) from 10 params."""
+    """(mass, com (3,), inertia about the COM as [ixx, ixy, ixz, iyy, iyz, izz]) from 10 params
+    (URDF <inertial> form). Exact for every non-zero mass, so that :func:`from_link_inertial` gives
+    back the same 10 parameters; whether the link is physical is :func:`consistency`'s question."""
     m = float(p[0])
     c = p[1:4] / m if m != 0 else np.zeros(3)
     I = _inertia_about_com(p)
     return m, c, np.array([I[0, 0], I[0, 1], I[0, 2], I[1, 1], I[1, 2], I[2, 2]])
+
+
+def link_parameters(mass: float, com, inertia) -> np.ndarray:
+    """10 params (about the link origin) from mass, COM and [ixx, ixy, ixz, iyy, iyz, izz] about the
+    COM, for any mass (the inverse of :func:`to_link_inertial`; pinocchio refuses negative masses)."""
+    m = float(mass)
+    c = np.asarray(com, float)
+    ixx, ixy, ixz, iyy, iyz, izz = (float(x) for x in inertia)
+    I_o = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]) + m * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
+    return np.array([m, *(m * c), I_o[0, 0], I_o[0, 1], I_o[1, 1], I_o[0, 2], I_o[1, 2], I_o[2, 2]])
 
 
 def from_link_inertial(mass: float, com, inertia) -> np.ndarray:

@@ -10,9 +10,12 @@ identification node (which only collects the samples): both give the same file f
   :func:`identification.inertial.validate_inertial` (Fig 4.9) on validation data or the same data.
 
 Then the YAML (:meth:`identification.result.Identification.save`, with a header saying what the
-grouped parameters are good for), optionally the samples used (CSV), a validation PNG and a
-markdown report. File-level entry points (:func:`mass_from_files`, :func:`inertial_from_files`) read
-the inputs (CSV or bag), apply a sensor calibration and group the stops first.
+grouped parameters are good for), read back at once (:mod:`identification.roundtrip`: the base
+parameters and the validation recomputed from the written links, kept in the file), the warnings
+that make it untrustworthy (in the file, and an error with ``strict``), optionally the samples used
+(CSV), a validation PNG and a markdown report. File-level entry points (:func:`mass_from_files`,
+:func:`inertial_from_files`) read the inputs (CSV or bag), apply a sensor calibration and find the
+stops first.
 """
 from __future__ import annotations
 
@@ -22,7 +25,7 @@ from typing import Callable
 
 import numpy as np
 
-from identification.data import DataError, Dataset, read_input, write_csv
+from identification.data import DataError, Dataset, read_csv, read_input, write_csv
 from identification.parameters import AXES
 
 HEADER = """basesense identification ({kind} parameters), thesis chapter {chapter}.
@@ -46,6 +49,14 @@ class OptionError(ValueError):
     """An identification option that cannot be used, with the reason."""
 
 
+class StrictError(RuntimeError):
+    """``strict``: the result was written, but it has warnings (listed in the message)."""
+
+    def __init__(self, message: str, result=None):
+        super().__init__(message)
+        self.result = result
+
+
 @dataclass
 class MassOptions:
     """How :func:`identification.mass.identify_mass` fits the stops (thesis eq 4.15)."""
@@ -55,6 +66,11 @@ class MassOptions:
     fixed_tolerance: float = 1e-3  # rad: joints whose stops span less are held
     solver: str = "qr"  # qr | svd | ridge
     ridge: float = 0.0
+    fit: str = "consistent"  # consistent (every link's mass > 0) | lsq (unconstrained)
+    prior_weight: float = 0.0  # the URDF as a weighted prior in the fit (0: none)
+    noise: object = "rest"  # rest (within-stop scatter) | residual | six values
+    robust: str | None = None  # huber: outlying stops downweighted
+    strict: bool = False  # warnings are an error (after writing)
 
 
 @dataclass
@@ -74,10 +90,16 @@ class InertialOptions:
     sensor_bandwidth: float = 0.0  # Hz
     delay: float = 0.0  # s, wrench reading behind the positions
     progress: object = None  # True: a progress line on stderr; or progress(done, total)
+    fit: str = "consistent"  # consistent (every link's pseudo-inertia positive definite) | lsq
+    prior_weight: float = 0.0
+    noise: object = "auto"  # auto (rest if the data hold some, else residual) | rest | residual | six values
+    robust: str | None = None
+    strict: bool = False
 
     def resolved_sampling(self) -> str:
-        """The sampling model used, checked against the sensor bandwidth."""
-        sampling = self.sampling or ("sensor" if self.sensor_bandwidth > 0 else "zoh")
+        """The sampling model used, checked against the sensor bandwidth: 'sensor' with a bandwidth,
+        else 'point' (right for streams that sample the wrench at instants, as ROS drivers do)."""
+        sampling = self.sampling or ("sensor" if self.sensor_bandwidth > 0 else "point")
         if sampling == "sensor" and self.sensor_bandwidth <= 0:
             raise OptionError("sampling 'sensor' needs the sensor's bandwidth (Hz, --sensor-bandwidth)")
         return sampling
@@ -104,13 +126,45 @@ class Outputs:
                 setattr(self, name, Path(value))
 
 
+#: the CSV column in which the identification node marks the stop of each sample (-1: none)
+STOP_COLUMN = "stop"
+
+
 @dataclass
 class StopGrouping:
-    """How a sample stream is cut into stops (:func:`identification.mass.group_stops`)."""
+    """How a sample stream is cut into stops: ``detection`` 'auto' (default: the data's ``stop``
+    column when they have one, as the identification node writes, else 'rest'), 'column', 'rest'
+    (where the arm is at rest, :func:`identification.mass.find_stops`) or 'tolerance' (consecutive
+    samples within ``tolerance`` of a stop's first one, :func:`identification.mass.group_stops`)."""
 
-    tolerance: float = 1e-3  # rad: samples within this of a stop's first sample belong to it
-    min_samples: int = 5  # shorter groups are motion
-    settle: int = 0  # samples dropped at the start of each stop
+    detection: str = "auto"
+    rest_speed: float = 2e-3  # rad/s (rest): every joint slower than this
+    min_time: float = 0.0  # s (rest): shorter rests are not stops
+    settle_time: float = 0.0  # s (rest): dropped at the start of each stop
+    tolerance: float = 1e-3  # rad (tolerance): samples within this of a stop's first sample belong to it
+    min_samples: int = 5  # shorter groups (rests) are not stops
+    settle: int = 0  # (tolerance) samples dropped at the start of each stop
+
+    def stops(self, ds):
+        """The stops of ``ds``."""
+        from identification.mass import find_stops, group_stops, labelled_stops
+
+        detection = self.resolved(ds)
+        if detection == "tolerance":
+            return group_stops(ds, self.tolerance, self.min_samples, self.settle)
+        if detection == "column":
+            if STOP_COLUMN not in ds.extra:
+                raise DataError(f"{ds.source} has no {STOP_COLUMN!r} column (stop detection 'column')")
+            return labelled_stops(ds, STOP_COLUMN)
+        return find_stops(ds, self.rest_speed, self.min_time, self.settle_time, min_samples=self.min_samples)
+
+    def resolved(self, ds) -> str:
+        """The detection used for ``ds`` ('auto' resolved)."""
+        if self.detection not in ("auto", "column", "rest", "tolerance"):
+            raise OptionError(f"stop detection must be auto, column, rest or tolerance, got {self.detection!r}")
+        if self.detection == "auto":
+            return "column" if STOP_COLUMN in ds.extra else "rest"
+        return self.detection
 
 
 def parse_axes(text: str, option: str = "axes") -> tuple[str, ...] | None:
@@ -139,9 +193,27 @@ def header(result, source: str) -> str:
 
 
 def summary(result) -> str:
-    """Base parameter count, condition numbers (eq 4.11) and the parameter table."""
-    return (f"{len(result.values)} base parameters, condition number {result.lsq.condition_number:.4g} "
-            f"(unit-norm columns {result.lsq.condition_number_scaled:.4g})\n" + result.table())
+    """Base parameter count, condition numbers (eq 4.11), the fit's loss, the parameter table, the
+    round trip of the written file and the warnings."""
+    lines = [f"{len(result.values)} base parameters, condition number {result.lsq.condition_number:.4g} "
+             f"(unit-norm columns {result.lsq.condition_number_scaled:.4g})"]
+    fit = result.fit or {}
+    if "delta_chi2" in fit:
+        lines.append(f"physically consistent fit: delta chi-square {fit['delta_chi2']:.4g} against the unconstrained "
+                     f"least squares" + (f", weighted loss +{100 * fit['loss_increase']:.3g} %" if "loss_increase" in fit
+                                          else ""))
+    lines.append(result.table())
+    rt = result.round_trip
+    if rt is not None:
+        text = (f"written file read back: its links give the reported base parameters within "
+                f"{rt['max_relative_mismatch']:.2g} of the largest")
+        if "validation" in rt:
+            key = "relative_rms_error" if "relative_rms_error" in rt["validation"] else "rms_error"
+            text += "; validation from the file: " + ", ".join(
+                f"{a} {x:.4g}" for a, x in rt["validation"][key].items())
+        lines.append(text)
+    lines += [f"WARNING: {w}" for w in result.warnings]
+    return "\n".join(lines)
 
 
 def validation_text(result) -> str:
@@ -182,13 +254,20 @@ def write_report(path, result, title: str) -> None:
     Path(path).write_text("\n".join(lines) + "\n")
 
 
-def _write(result, outputs: Outputs, samples: Dataset | None, title: str) -> None:
-    """The files of one result, in order: samples, parameters, plot, report."""
+def _write(result, outputs: Outputs, samples: Dataset | None, title: str, validate=None, strict=False) -> None:
+    """The files of one result, in order: samples, parameters (read back, then rewritten with the
+    round trip and the warnings), plot, report; StrictError afterwards with ``strict`` and warnings."""
+    from identification.roundtrip import round_trip, trust_warnings
+
     outputs.parameters.parent.mkdir(parents=True, exist_ok=True)
     if outputs.samples is not None and samples is not None:
         outputs.samples.parent.mkdir(parents=True, exist_ok=True)
-        write_csv(outputs.samples, samples)
+        write_csv(outputs.samples, samples, extra=samples.extra or None)
     source = outputs.source if outputs.source is not None else str(result.data.get("source"))
+    result.save(outputs.parameters, header(result, source))
+    if result.realisation is not None:
+        result.round_trip = round_trip(result, outputs.parameters, validate)
+    result.warnings = list(dict.fromkeys(result.warnings + trust_warnings(result)))
     result.save(outputs.parameters, header(result, source))
     if outputs.plot is not None:
         from identification import plots
@@ -197,6 +276,16 @@ def _write(result, outputs: Outputs, samples: Dataset | None, title: str) -> Non
         plot(result.validation, outputs.plot, title=outputs.plot_title)
     if outputs.report is not None:
         write_report(outputs.report, result, title)
+    if strict and result.warnings:
+        raise StrictError(f"{len(result.warnings)} warning(s) (strict; {outputs.parameters} written): "
+                          + "; ".join(result.warnings), result)
+
+
+def _with_values(result, values):
+    """The result as if its values were ``values`` (for validating what a file holds)."""
+    import dataclasses
+
+    return dataclasses.replace(result, estimate=np.asarray(values, float))
 
 
 def identify_mass_stops(model, stops, outputs: Outputs, options: MassOptions | None = None, validation=None,
@@ -208,12 +297,15 @@ def identify_mass_stops(model, stops, outputs: Outputs, options: MassOptions | N
 
     o = options or MassOptions()
     result = identify_mass(model, stops, offsets=o.offsets, axes=o.axes, fixed_tolerance=o.fixed_tolerance,
-                           solver=o.solver, ridge=o.ridge, calibration=calibration)
-    result.validation = validate_mass(result, validation if validation is not None else stops)
+                           solver=o.solver, ridge=o.ridge, calibration=calibration, fit=o.fit,
+                           prior_weight=o.prior_weight, noise=o.noise, robust=o.robust)
+    on = validation if validation is not None else stops
+    result.validation = validate_mass(result, on)
     result.validation["on"] = validation_on or ("validation data" if validation is not None else "identification data")
     if data_extra:
         result.data.update(data_extra)
-    _write(result, outputs, samples, "Mass parameter identification")
+    _write(result, outputs, samples, "Mass parameter identification",
+           lambda values: validate_mass(_with_values(result, values), on), o.strict)
     return result
 
 
@@ -236,17 +328,17 @@ def identify_inertial_data(model, ds: Dataset, outputs: Outputs, options: Inerti
     result = identify_inertial(model, ds, static, offsets=o.offsets, l=o.l, d=o.d, velocity=o.velocity,
                                fixed_tolerance=o.fixed_tolerance, solver=o.solver, ridge=o.ridge,
                                calibration=calibration, progress=o.progress, sampling=sampling,
-                               sensor_bandwidth=o.sensor_bandwidth, delay=o.delay)
-    if validation is not None:
-        result.validation = validate_inertial(result, validation, validation_static, o.velocity)
-    else:
-        result.validation = validate_inertial(result, ds, static, o.velocity)
+                               sensor_bandwidth=o.sensor_bandwidth, delay=o.delay, fit=o.fit,
+                               prior_weight=o.prior_weight, noise=o.noise, robust=o.robust)
+    on, on_static = (validation, validation_static) if validation is not None else (ds, static)
+    result.validation = validate_inertial(result, on, on_static, o.velocity)
     result.validation["on"] = validation_on or ("validation data" if validation is not None else "identification data")
     if method_extra:
         result.method.update(method_extra)
     if data_extra:
         result.data.update(data_extra)
-    _write(result, outputs, ds if keep_samples else None, "Inertial parameter identification")
+    _write(result, outputs, ds if keep_samples else None, "Inertial parameter identification",
+           lambda values: validate_inertial(_with_values(result, values), on, on_static, o.velocity), o.strict)
     return result
 
 
@@ -290,24 +382,25 @@ class Inputs:
     say: Callable[[str], None] = field(default=lambda text: None)
 
     def read(self, path, model) -> Dataset | None:
-        """One input (CSV or bag) with the model's joints, or None for no path."""
+        """One input (CSV or bag) with the model's joints, or None for no path; a CSV's ``stop``
+        column (the identification node's stops) is kept."""
         if not path:
             return None
+        if Path(path).suffix.lower() == ".csv":
+            return read_csv(path, model.joint_names, extra_columns=(STOP_COLUMN,))
         return read_input(path, model.joint_names, self.joint_states_topic, self.wrench_topic)
 
 
 def mass_from_files(model, inputs: Inputs, outputs: Outputs, options: MassOptions | None = None,
                     grouping: StopGrouping | None = None):
-    """:func:`identify_mass_stops` on a sample file (CSV or bag): calibration applied, stops grouped."""
-    from identification.mass import group_stops
-
+    """:func:`identify_mass_stops` on a sample file (CSV or bag): calibration applied, stops found."""
     g = grouping or StopGrouping()
     ds, vds = inputs.read(inputs.data, model), inputs.read(inputs.validate, model)
     cal = load_calibration(inputs.calibration) if inputs.calibration else None
     apply_calibration(cal, [ds, vds])
-    stops = group_stops(ds, g.tolerance, g.min_samples, g.settle)
-    inputs.say(f"identify mass: {len(ds)} samples -> {len(stops)} stops")
-    vstops = group_stops(vds, g.tolerance, g.min_samples, g.settle) if vds is not None else None
+    stops = g.stops(ds)
+    inputs.say(f"identify mass: {len(ds)} samples -> {len(stops)} stops ({g.resolved(ds)})")
+    vstops = g.stops(vds) if vds is not None else None
     return identify_mass_stops(model, stops, outputs, options, vstops,
                                "validation data" if vds is not None else "identification data (no --validate)", cal)
 

@@ -72,8 +72,17 @@ def realise(model, base: BaseParameters, values: np.ndarray, prior_offset=None) 
         method = ("URDF prior projected onto the identified base-parameter manifold, then alternating "
                   "projections with the physically consistent links (pseudo-inertia >= 0)")
         bodies = _full_from_space(model, space, phi, prior_full)
+    return describe(model, base, phi, values, method)
+
+
+def describe(model, base: BaseParameters, phi: np.ndarray, values: np.ndarray, method: str) -> dict:
+    """The realisation dict of standard parameters ``phi`` (space vector) for base ``values``:
+    'phi', 'bodies' (n_bodies, 10), 'links' {link: {mass, com, inertia}} (the URDF <inertial> form),
+    'offset' (6,) or None, 'consistency' {link: {...}}, 'method', 'residual' (max |K phi - values|)."""
     from identification.parameters import body_links
 
+    space = base.space
+    bodies = _full_from_space(model, space, phi, body_parameters(model))
     links, report = {}, {}
     for b, name in enumerate(body_links(model)):
         own = body_to_link_params(model, name, bodies[b])
@@ -82,7 +91,7 @@ def realise(model, base: BaseParameters, values: np.ndarray, prior_offset=None) 
         report[name] = consistency(own)
     offset = phi[space.n_physical:] if space.offsets else None
     return {"phi": phi, "bodies": bodies, "links": links, "offset": offset, "consistency": report,
-            "method": method, "residual": float(np.abs(K @ phi - values).max())}
+            "method": method, "residual": float(np.abs(base.K @ phi - values).max())}
 
 
 def _pseudo(p: np.ndarray) -> np.ndarray:

@@ -70,10 +70,15 @@ class Identification:
     validation: dict | None = None
     calibration: dict | None = None  # {offset, calibration_matrix} applied to the readings
     notes: list[str] = field(default_factory=list)
+    estimate: np.ndarray | None = None  # base parameters of the written links (consistent fit), if not lsq.x
+    fit: dict | None = None  # how the written values were fitted, their loss against the least squares
+    round_trip: dict | None = None  # the written file reloaded (identification.roundtrip)
+    warnings: list[str] = field(default_factory=list)  # what makes the result untrustworthy
 
     @property
     def values(self) -> np.ndarray:
-        return self.lsq.x
+        """The identified base parameters: those of the written links (the consistent fit's by default)."""
+        return self.lsq.x if self.estimate is None else self.estimate
 
     @property
     def std(self) -> np.ndarray:
@@ -116,12 +121,15 @@ class Identification:
             "residual_rms": self.residual_rms,
             "base_parameters": [
                 {"name": n, "expression": e, "coefficients": self.base.coefficients(i),
-                 "value": float(v), "std": float(s)}
-                for i, (n, e, v, s) in enumerate(zip(self.names, self.expressions, self.values, self.std))
+                 "value": float(v), "std": float(s), "least_squares": float(x)}
+                for i, (n, e, v, s, x) in enumerate(zip(self.names, self.expressions, self.values, self.std,
+                                                        self.lsq.x))
             ],
             "unidentifiable": list(self.base.unidentifiable),
             "determined": self.determined,
         }
+        if self.fit is not None:
+            out["fit"] = self.fit
         if self.validation is not None:
             out["validation"] = {k: v for k, v in self.validation.items() if not k.startswith("_")}
         if self.realisation is not None:
@@ -136,6 +144,10 @@ class Identification:
             out["realisation"] = {"method": self.realisation["method"],
                                   "max_base_parameter_mismatch": self.realisation["residual"]}
             out["consistency"] = self.realisation["consistency"]
+        if self.round_trip is not None:
+            out["round_trip"] = self.round_trip
+        if self.warnings:
+            out["warnings"] = self.warnings
         if self.notes:
             out["notes"] = self.notes
         return _clean(out)
