@@ -40,7 +40,7 @@ from identification.parameters import body_links, body_parameters, body_to_link_
 
 #: a link's pseudo-inertia must exceed this fraction of its URDF pseudo-inertia's trace (strictly inside
 #: the cone, so that rounding in the file never makes a written link inconsistent)
-MARGIN = 1e-6
+MARGIN = 1e-5
 
 
 class ConsistencyError(RuntimeError):
@@ -137,7 +137,7 @@ def consistent_fit(model, base, x_ls: np.ndarray, information: np.ndarray, prior
     d = np.sqrt(np.maximum(np.diag(A), 1e-300))
     As = A / np.outer(d, d)
     w, V = np.linalg.eigh(As)
-    R = (V * np.sqrt(np.maximum(w, 0.0))).T / d[None, :]  # R^T R = A
+    R = (V * np.sqrt(np.maximum(w, 0.0))).T * d[None, :]  # R^T R = D As D = A
     z = cp.Variable(space.size)  # phi = prior + s * z: dimensionless, of order one
     phi = prior + cp.multiply(s, z)
     scale = []

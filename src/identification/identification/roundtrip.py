@@ -1,8 +1,9 @@
 """The written parameter file checked by reading it back, and the warnings that make a result
 untrustworthy.
 
-Round trip: the file's ``links`` are loaded into a fresh model of the file's URDF (the path
-ft_estimator takes), the sensor offset is read from its ``sensor`` block, and the base parameters
+Round trip: the file's ``links`` replace the URDF's (every link's 10 parameters from its mass, COM
+and inertia about the COM, fixed links merged into their body), the sensor offset is read from its
+``sensor`` block, and the base parameters
 phi_b = K phi (thesis eq 4.14) are recomputed from them, then the validation (Table 4.2 / Fig 4.9)
 with those values. A file therefore never says what its links do not do: the mismatch is reported
 beside the values, and a warning is raised when it exceeds :data:`ROUND_TRIP_TOL`.
@@ -25,23 +26,43 @@ NOISE_FACTOR = 5.0
 UNDETERMINED = 1e-3
 
 
-def file_base_parameters(result, path) -> tuple[np.ndarray, dict]:
-    """The base parameters of the links and sensor offset written in ``path`` (a fresh model of the
-    result's URDF, the file's links applied), and the parsed file."""
-    from arm_description.model import ArmModel
-    from identification.realize import apply_links
+def links_to_bodies(model, links: dict) -> np.ndarray:
+    """(n_bodies, 10) body parameters of a file's ``links`` (each link's URDF-form mass, COM, inertia
+    about the COM; fixed children merged into their body at their placement, the URDF's own values
+    for any link the file does not list). Any values, physical or not: this is a check."""
+    import pinocchio as pin
 
+    from identification.parameters import body_links, fixed_children, link_parameters, urdf_link_parameters
+
+    urdf = urdf_link_parameters(model)
+
+    def own(name):
+        e = links.get(name)
+        return urdf[name] if e is None else link_parameters(e["mass"], e["com"], e["inertia"])
+
+    children = fixed_children(model)
+    out = []
+    for name in body_links(model):
+        body = own(name)
+        for child, placement in children.get(name, []):
+            body = body + placement.act(pin.Inertia.FromDynamicParameters(own(child))).toDynamicParameters()
+        out.append(body)
+    return np.array(out)
+
+
+def file_base_parameters(result, path) -> tuple[np.ndarray, dict]:
+    """The base parameters of the links and sensor offset written in ``path`` (the result's URDF,
+    the file's links in place of its own), and the parsed file."""
     doc = yaml.safe_load(Path(path).read_text())
-    model = ArmModel.from_urdf(result.model.source, sensor_frame=result.model.sensor_frame)
-    apply_links(model, doc["links"])
     space = result.base.space
-    offset = None
+    bodies = links_to_bodies(result.model, doc["links"])
+    phi = bodies[:, :space.per_body].ravel()
     if space.offsets:
         sensor = doc.get("sensor", {})
         C = np.asarray(sensor.get("calibration_matrix", np.eye(6).ravel()), float).reshape(6, 6)
         raw = np.zeros(6) if result.calibration is None else np.asarray(result.calibration["offset"], float)
-        offset = C @ (np.asarray(sensor.get("offset", np.zeros(6)), float) - raw)
-    return result.base.map(space.true_vector(model, offset)), doc
+        phi = np.concatenate([phi, C @ (np.asarray(sensor.get("offset", np.zeros(6)), float) - raw)])
+    return result.base.map(phi), doc
 
 
 def round_trip(result, path, validate=None) -> dict:
