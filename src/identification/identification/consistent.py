@@ -32,6 +32,7 @@ against the unconstrained fit (delta chi-square, and per axis the residual RMS) 
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,30 +92,35 @@ def _children(model, space, prior_full: np.ndarray) -> np.ndarray:
                      for b in range(space.n_bodies)])
 
 
-def _solve(problem, cp):
-    """Clarabel, then SCS; the name of the one that solved it."""
+def _solve(problem, cp, feasible: bool = False):
+    """Clarabel, then SCS; the name of the one that solved it. ``feasible``: the problem is known to
+    be feasible, so a report of infeasibility is numerical and the next solver is tried."""
     errors = []
     for name in ("CLARABEL", "SCS"):
         if name not in cp.installed_solvers():
             continue
         try:
-            problem.solve(solver=name)
+            with warnings.catch_warnings():  # "may be inaccurate": the solution is checked by the caller
+                warnings.simplefilter("ignore", UserWarning)
+                problem.solve(solver=name)
         except cp.error.SolverError as err:
             errors.append(f"{name}: {err}")
             continue
         if problem.status in ("optimal", "optimal_inaccurate"):
             return name.lower()
         errors.append(f"{name}: {problem.status}")
-        if problem.status.startswith("infeasible"):
+        if problem.status.startswith("infeasible") and not feasible:
             break
     raise ConsistencyError("the consistent fit found no solution (" + "; ".join(errors or ["no SDP solver"]) + ")")
 
 
 def _polish(phi: np.ndarray, K: np.ndarray, s: np.ndarray, x_target: np.ndarray) -> np.ndarray:
     """phi moved (weighted by s, the least) onto K phi = x_target to rounding: the solver meets the
-    equality only to its tolerance, and the margin of the LMIs is far larger than this step."""
+    equality only to its tolerance, and the margin of the LMIs is far larger than this step. A step
+    that is not small (an ill-conditioned direction) is not taken: phi is returned as it is."""
     A = (K * s**2) @ K.T
-    return phi + s**2 * (K.T @ np.linalg.lstsq(A, x_target - K @ phi, rcond=1e-14)[0])
+    step = s**2 * (K.T @ np.linalg.lstsq(A, x_target - K @ phi, rcond=1e-14)[0])
+    return phi + step if np.all(np.isfinite(step)) and np.abs(step / s).max() < 1e-6 else phi
 
 
 def consistent_fit(model, base, x_ls: np.ndarray, information: np.ndarray, prior_weight: float = 0.0,
@@ -179,17 +185,25 @@ def consistent_fit(model, base, x_ls: np.ndarray, information: np.ndarray, prior
     phi_c, solver = (None, None) if prior_weight > 0 else links_for(x_ls, False)
     constrained = phi_c is None
     if constrained:  # the least squares admit no physical links (or a prior pulls): stage 1, the fit
-        RK = R @ K
-        fit = cp.sum_squares(RK @ phi - R @ x_ls)
-        objective = fit + (prior_weight * cp.sum_squares(z) if prior_weight > 0 else 0)
-        solver = _solve(cp.Problem(cp.Minimize(objective), constraints(MARGIN)), cp)
+        # the norm, not its square: the same minimiser, numbers of the size of the standard deviations
+        fit = cp.norm(R @ K @ phi - R @ x_ls)
+        if prior_weight > 0:
+            objective = cp.norm(cp.hstack([R @ K @ phi - R @ x_ls, np.sqrt(prior_weight) * z]))
+        else:
+            objective = fit
+        solver = _solve(cp.Problem(cp.Minimize(objective), constraints(MARGIN)), cp, feasible=True)
         phi_c, _ = links_for(K @ (prior + s * z.value), True)
+    if not np.all(np.isfinite(phi_c)):
+        raise ConsistencyError("the consistent fit's solver returned no finite solution")
     x = K @ phi_c
     worst = np.inf
     for b in range(nb):
         own = phi_c[b * k:(b + 1) * k] - children[b]
         value = np.linalg.eigvalsh(pseudo_inertia(own)).min() if k == 10 else own[0]
         worst = min(worst, value / scale[b])
+    if not worst > 0:
+        raise ConsistencyError(f"the consistent fit's solution is not physical to its accuracy (smallest "
+                               f"pseudo-inertia eigenvalue {worst:.3g} of the URDF trace)")
     e = x - x_ls
     return ConsistentFit(phi_c, x, float(e @ A @ e), solver, float(worst), constrained)
 

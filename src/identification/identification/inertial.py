@@ -166,7 +166,7 @@ def identify_inertial(model, ds: Dataset, static: Dataset | np.ndarray | None = 
     ``delay``: s by which the wrench reading lags the sampled positions (sensor / converter latency).
 
     ``noise``: six values (N, N·m, one raw sample), 'rest' (measured where the data hold the arm at
-    rest, :func:`identification.mass.find_stops`), 'auto' (rest if the data have such stretches,
+    rest, :func:`identification.mass.rest_noise`), 'auto' (rest if the data have such stretches,
     else residual) or 'residual'. With a noise the axes are weighted by it and the covariance is the
     exact one of white sensor noise through the filters, (Y^T W Y)^-1 Y^T W F F^T W Y (Y^T W Y)^-1
     (F the filters; the filtered noise is strongly correlated); otherwise by the residual variance
@@ -295,17 +295,14 @@ def identify_inertial(model, ds: Dataset, static: Dataset | np.ndarray | None = 
 
 def raw_noise(ds: Dataset, noise) -> np.ndarray | None:
     """The per-axis noise of one raw wrench sample for ``noise`` (see :func:`identify_inertial`)."""
-    from identification.mass import find_stops, stop_noise
+    from identification.mass import rest_noise
 
     if noise is None or (isinstance(noise, str) and noise == "residual"):
         return None
     if isinstance(noise, str):
         if noise not in ("rest", "auto"):
             raise ValueError(f"noise must be 'rest', 'auto', 'residual' or six values, got {noise!r}")
-        try:
-            sigma = stop_noise(find_stops(ds))
-        except DataError:
-            sigma = None
+        sigma = rest_noise(ds)
         if sigma is None and noise == "rest":
             raise DataError(f"{ds.source}: no stretch with the arm at rest to measure the sensor noise on "
                             "(give the noise per axis, or record a rest before the motion)")

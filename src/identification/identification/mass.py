@@ -94,13 +94,25 @@ def rest_mask(ds: Dataset, rest_speed: float = 2e-3, window: float = 0.05) -> np
 
 
 def find_stops(ds: Dataset, rest_speed: float = 2e-3, min_time: float = 0.0, settle: float = 0.0,
-               window: float = 0.05, merge: float = 1e-3, min_samples: int = 5) -> Stops:
+               window: float = 0.05, merge: float = 1e-3, min_samples: int = 5, trim: float = 0.0) -> Stops:
     """Stops where the arm is at rest (:func:`rest_mask`) for at least ``min_time`` s and
     ``min_samples`` samples, averaged
     after dropping their first ``settle`` s (thesis 4.2.2: the arm settles, then the sensor is
     oversampled). Moves are left out however slowly they end, so the samples of a stop hold the
     static wrench of eq 4.7 only. Rests at the same pose (mean positions within ``merge`` rad), cut
-    by a moment of motion (a joint slipping, an arm hunting), are one stop without that moment."""
+    by a moment of motion (a joint slipping, an arm hunting), are one stop without that moment.
+    ``trim`` s are dropped at the end of each stop too (where the next move may already begin)."""
+    ranges = rest_ranges(ds, rest_speed, min_time, settle, window, merge, min_samples, trim)
+    if not ranges:
+        raise DataError(f"{ds.source}: no stop found (the arm never at rest, below {rest_speed:g} rad/s, for "
+                        f"{min_time:g} s and {min_samples} samples); is this static data? (--rest-speed, "
+                        "--min-stop-time, --min-stop-samples)")
+    return _average(ds, ranges)
+
+
+def rest_ranges(ds: Dataset, rest_speed: float = 2e-3, min_time: float = 0.0, settle: float = 0.0,
+                window: float = 0.05, merge: float = 1e-3, min_samples: int = 5, trim: float = 0.0) -> list:
+    """The sample indices of each stop of :func:`find_stops` (same arguments)."""
     rest = rest_mask(ds, rest_speed, window)
     edges = np.flatnonzero(np.diff(np.concatenate([[0], rest.astype(int), [0]])))
     runs = []
@@ -124,15 +136,27 @@ def find_stops(ds: Dataset, rest_speed: float = 2e-3, min_time: float = 0.0, set
     ranges = []
     for g in groups:
         start = int(np.searchsorted(ds.time, ds.time[g[0][0]] + settle - 1e-12))
-        pieces = [(max(a, start), b) for a, b in g if b - max(a, start) >= 1]
+        end = int(np.searchsorted(ds.time, ds.time[g[-1][1] - 1] - trim + 1e-12, side="right"))
+        pieces = [(max(a, start), min(b, end)) for a, b in g if min(b, end) - max(a, start) >= 1]
         rest_time = sum(ds.time[b - 1] - ds.time[a] for a, b in g)
         if pieces and rest_time >= min_time - 1e-9 and sum(b - a for a, b in pieces) >= max(min_samples, 2):
             ranges.append(np.concatenate([np.arange(a, b) for a, b in pieces]))
-    if not ranges:
-        raise DataError(f"{ds.source}: no stop found (the arm never at rest, below {rest_speed:g} rad/s, for "
-                        f"{min_time:g} s and {min_samples} samples); is this static data? (--rest-speed, "
-                        "--min-stop-time, --min-stop-samples)")
-    return _average(ds, ranges)
+    return ranges
+
+
+def rest_noise(ds: Dataset, **kw) -> np.ndarray | None:
+    """Per-axis noise of one wrench sample where the data hold the arm at rest (:func:`rest_ranges`),
+    from successive differences, robustly (1.4826 MAD / sqrt 2: blind to a slow change of the wrench
+    and to a step, such as a motion starting from rest inside the rest window); None without a rest
+    of a few samples."""
+    ranges = rest_ranges(ds, **kw)
+    diffs = [np.diff(ds.wrench[idx], axis=0)[np.diff(idx) == 1] for idx in ranges]
+    diffs = [d for d in diffs if len(d)]
+    if not diffs or sum(len(d) for d in diffs) < 10:
+        return None
+    d = np.concatenate(diffs)
+    sigma = 1.4826 * np.median(np.abs(d - np.median(d, axis=0)), axis=0) / np.sqrt(2.0)
+    return sigma if np.any(sigma > 0) else None
 
 
 def labelled_stops(ds: Dataset, column: str = "stop") -> Stops:
