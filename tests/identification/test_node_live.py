@@ -147,6 +147,18 @@ def test_live_mass_identification(tmp_path):
     assert np.all(np.abs(err) <= 1e-6 * scale + 1e-6 * np.abs(truth)), err
     assert doc["condition_number_scaled"] < 50
     assert output.with_suffix(".png").is_file() and output.with_suffix(".csv").is_file()
+    assert doc["round_trip"]["max_relative_mismatch"] < 1e-9 and not doc.get("warnings"), doc.get("warnings")
+
+    # basesense identify mass with default flags on the node's own CSV: the node's stops and parameters
+    from basesense.identify import main
+
+    again = tmp_path / "again.yaml"
+    assert main(["mass", "--urdf", "puma550", "--input", str(output.with_suffix(".csv")), "--output", str(again)]) == 0
+    cli = yaml.safe_load(again.read_text())
+    assert cli["data"]["stops"] == STOPS and cli["data"]["samples"] == doc["data"]["samples"]
+    assert [p["expression"] for p in cli["base_parameters"]] == [p["expression"] for p in doc["base_parameters"]]
+    cli_values = np.array([p["value"] for p in cli["base_parameters"]])
+    assert np.abs(cli_values - values).max() <= 1e-9 * scale, cli_values - values
 
     phases = run["values"]
     running = [p for p in phases if p["phase"] == "running"]
