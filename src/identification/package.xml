@@ -17,7 +17,7 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <!-- from PyPI, no rosdep key: pin, rosbags (requirements.txt pins them) -->
+  <!-- from PyPI, no rosdep key: pin, rosbags, cvxpy with clarabel and scs (requirements.txt pins them) -->
   <test_depend>python3-pytest</test_depend>
   <export>
     <build_type>ament_python</build_type>

@@ -11,7 +11,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'rosbags', 'matplotlib', 'pin'],
+    install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'rosbags', 'matplotlib', 'pin', 'cvxpy'],
     zip_safe=True,
     license="Apache-2.0",
     entry_points={"console_scripts": ["identification = identification.node:main"]},

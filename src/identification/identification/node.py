@@ -64,13 +64,14 @@ from arm_description.model import ArmModel
 from basesense_ros import messages as m
 from basesense_ros.params import ParamSet
 from basesense_ros.spin import main as spin_main
+from basesense_ros.stamp_join import StampJoin
 from identification.motion import NS, Plan, Program, Sample, Segment, move_duration
-from identification.recording import RunRecord, rest_report, stops_from_windows
-from identification.node_params import check_setup, declared_params, fit_options
+from identification.recording import RunRecord, rest_report
+from identification.node_params import check_setup, declared_params, inertial_options, mass_options
 from identification.pipeline import OptionError, StrictError
 
 DEG = math.pi / 180.0
-KEEP = 400  # unpaired joint_states / base_wrench samples remembered
+JOINT_STATES, WRENCH = "joint_states", "base_wrench"
 
 
 # ------------------------------------------------------------------------------ the node
@@ -122,8 +123,8 @@ class IdentificationNode(Node):
     def _reset_run(self) -> None:
         self.phase = "waiting"
         self.message = "waiting for start"
-        self.js: dict[int, tuple] = {}
-        self.wr: dict[int, np.ndarray] = {}
+        # each joint_states sample joined with the base_wrench of the same stamp
+        self.join = StampJoin((JOINT_STATES, WRENCH))
         self.counts = {"joint_states": 0, "base_wrench": 0}
         self.period = None  # s, from the stamps
         self.period_ns = None
@@ -169,25 +170,21 @@ class IdentificationNode(Node):
         except ValueError as err:
             self.get_logger().warn(f"dropped joint_states: {err}", throttle_duration_sec=2.0)
             return
-        w = self.wr.pop(stamp, None)
-        if w is None:
-            self.js[stamp] = (q, v)
-            while len(self.js) > KEEP:
-                self.js.pop(next(iter(self.js)))
-        else:
-            self._on_sample(Sample(stamp, q, v, w))
+        self._offer(JOINT_STATES, stamp, (q, v))
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
-        stamp = m.stamp_ns(msg.header.stamp)
         self.counts["base_wrench"] += 1
-        w = m.wrench_array(msg)
-        js = self.js.pop(stamp, None)
-        if js is None:
-            self.wr[stamp] = w
-            while len(self.wr) > KEEP:
-                self.wr.pop(next(iter(self.wr)))
-        else:
-            self._on_sample(Sample(stamp, js[0], js[1], w))
+        self._offer(WRENCH, m.stamp_ns(msg.header.stamp), m.wrench_array(msg))
+
+    def _offer(self, topic: str, stamp: int, payload) -> None:
+        res = self.join.offer(topic, stamp, payload)
+        if res.restarted:
+            if self.phase == "running":
+                self._fail("the sample time went back (the simulator was reset?) during the run")
+            self.last_stamp = None
+        for sample in res.joined:
+            q, v = sample.values[JOINT_STATES]
+            self._on_sample(Sample(sample.stamp, q, v, sample.values[WRENCH]))
 
     def _on_sample(self, s: Sample) -> None:
         if self.last_stamp is not None:
@@ -392,9 +389,7 @@ class IdentificationNode(Node):
     # ------------------------------------------------------------------ identification (background)
     def _identify(self):
         """The shared pipeline on this run's samples (background thread)."""
-        from identification.data import Dataset
-        from identification.pipeline import (InertialOptions, MassOptions, Outputs, identify_inertial_data,
-                                             identify_mass_stops)
+        from identification.pipeline import Outputs, identify_inertial_data, identify_mass_stops
 
         p = self.params
         source = f"live:{self.get_fully_qualified_name()}"
@@ -403,48 +398,21 @@ class IdentificationNode(Node):
                           source=f"recorded live from joint_states + base_wrench ({source}); the samples: {record}")
         if self.mode == "mass":
             outputs.plot_title = "Live mass identification: measured vs predicted base moments"
-            stops = stops_from_windows(self.record.windows["stop"], self.names, source)
-            options = MassOptions(offsets=p["mass.offset"] == "estimate", axes=self.experiment.axes,
-                                  fixed_tolerance=p["mass.fixed_tolerance"], solver=p["mass.solver"],
-                                  **fit_options(p.values, "mass"))
             live = {"settle_time": p["settle_time"], "average_time": p["mass.average_time"],
                     "planned_condition_number": self.plan.info["condition_number"],
                     "planned_stops_deg": np.round(self.plan.poses / DEG, 4),
                     "rest": rest_report(self.record.windows["stop"], self.names)}
-            samples = None
-            if self.sample_log is not None:  # with the stop of each sample: basesense identify finds these stops
-                from identification.pipeline import STOP_COLUMN
-
-                samples = self.sample_log.dataset(source)
-                stamps = np.round(samples.time * NS).astype(np.int64)
-                label = np.full(len(samples), -1.0)
-                for k, window in enumerate(self.record.windows["stop"]):
-                    label[np.isin(stamps, [s.stamp for s in window])] = k
-                samples.extra[STOP_COLUMN] = label
-            return identify_mass_stops(self.model, stops, outputs, options,
+            samples = self.record.labelled(self.sample_log.dataset(source)) if self.sample_log is not None else None
+            return identify_mass_stops(self.model, self.record.stops(source), outputs,
+                                       mass_options(p.values, self.experiment.axes),
                                        validation_on="identification data (the stops of this run)",
                                        data_extra={"live": live}, samples=samples)
         outputs.plot_title = "Live inertial identification: filtered base wrench"
-        motion = self.record.windows["motion"]
-        vel = np.array([s.velocity for s in motion]) if all(s.velocity is not None for s in motion) else None
-        ds = Dataset(np.array([s.stamp for s in motion]) / NS, list(self.names), np.array([s.position for s in motion]),
-                     np.array([s.wrench for s in motion]), vel, source=source)
+        ds = self.record.motion(source)
         static, data_extra = None, None
         if p["inertial.static_pass"] == "stops":
-            from identification.mass import identify_mass, predict_static
-
-            sstops = stops_from_windows(self.record.windows["static"], self.names, source + " (static pass)")
-            sres = identify_mass(self.model, sstops, offsets=True, fixed_tolerance=p["inertial.fixed_tolerance"],
-                                 realise_links=False)
-            static = predict_static(sres, ds.position)
-            data_extra = {"static_pass": f"{len(sstops)} stops along the path; their mass parameters predict "
-                                         "w_g + w_o at every motion sample (eqs 4.29-4.30)"}
-        options = InertialOptions(
-            offsets=p["inertial.offset"] == "estimate", l=p["inertial.l"], d=p["inertial.d"],
-            velocity=p["inertial.velocity"], fixed_tolerance=p["inertial.fixed_tolerance"], solver=p["inertial.solver"],
-            sampling=p["inertial.sampling"], sensor_bandwidth=p["inertial.sensor_bandwidth"],
-            delay=p["inertial.wrench_delay"], **fit_options(p.values, "inertial"))
-        return identify_inertial_data(self.model, ds, outputs, options, static,
+            static, data_extra = self.record.static_pass(self.model, ds, p["inertial.fixed_tolerance"], source)
+        return identify_inertial_data(self.model, ds, outputs, inertial_options(p.values), static,
                                       validation_on="identification data (the excitation of this run)",
                                       data_extra=data_extra, method_extra={"excitation": self.plan.trajectory.to_dict()})
 

@@ -269,3 +269,24 @@ def fit_options(values: dict, mode: str) -> dict:
         noise = "rest" if mode == "mass" else "auto"
     return {"fit": values["fit"], "prior_weight": values["prior_weight"], "noise": noise,
             "robust": None if values["robust"] == "none" else values["robust"], "strict": bool(values["strict"])}
+
+
+def mass_options(values: dict, axes):
+    """The pipeline's :class:`identification.pipeline.MassOptions` from the node's parameters."""
+    from identification.pipeline import MassOptions
+
+    return MassOptions(offsets=values["mass.offset"] == "estimate", axes=axes,
+                       fixed_tolerance=values["mass.fixed_tolerance"], solver=values["mass.solver"],
+                       **fit_options(values, "mass"))
+
+
+def inertial_options(values: dict):
+    """The pipeline's :class:`identification.pipeline.InertialOptions` from the node's parameters."""
+    from identification.pipeline import InertialOptions
+
+    p = values
+    return InertialOptions(
+        offsets=p["inertial.offset"] == "estimate", l=p["inertial.l"], d=p["inertial.d"],
+        velocity=p["inertial.velocity"], fixed_tolerance=p["inertial.fixed_tolerance"], solver=p["inertial.solver"],
+        sampling=p["inertial.sampling"], sensor_bandwidth=p["inertial.sensor_bandwidth"],
+        delay=p["inertial.wrench_delay"], **fit_options(p, "inertial"))

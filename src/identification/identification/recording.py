@@ -87,6 +87,43 @@ class RunRecord:
         return log, None
 
 
+    def stops(self, source: str):
+        """The averaged stops of the run (:func:`stops_from_windows`)."""
+        return stops_from_windows(self.windows["stop"], self.names, source)
+
+    def labelled(self, ds):
+        """``ds`` (every sample of the run) with its ``stop`` column: the stop each sample was averaged
+        in, -1 elsewhere, so that ``basesense identify mass`` on the CSV finds exactly these stops."""
+        from identification.pipeline import STOP_COLUMN
+
+        stamps = np.round(ds.time * NS).astype(np.int64)
+        label = np.full(len(ds), -1.0)
+        for k, window in enumerate(self.windows["stop"]):
+            label[np.isin(stamps, [s.stamp for s in window])] = k
+        ds.extra[STOP_COLUMN] = label
+        return ds
+
+    def motion(self, source: str):
+        """The excitation's samples as a :class:`identification.data.Dataset`."""
+        from identification.data import Dataset
+
+        motion = self.windows["motion"]
+        vel = np.array([s.velocity for s in motion]) if all(s.velocity is not None for s in motion) else None
+        return Dataset(np.array([s.stamp for s in motion]) / NS, list(self.names),
+                       np.array([s.position for s in motion]), np.array([s.wrench for s in motion]), vel,
+                       source=source)
+
+    def static_pass(self, model, ds, fixed_tolerance: float, source: str):
+        """(the static wrench w_g + w_o at every motion sample, predicted from the mass parameters of
+        the static pass's stops (eqs 4.29-4.30), a note for the file's data block)."""
+        from identification.mass import identify_mass, predict_static
+
+        stops = stops_from_windows(self.windows["static"], self.names, source + " (static pass)")
+        result = identify_mass(model, stops, offsets=True, fixed_tolerance=fixed_tolerance, realise_links=False)
+        return predict_static(result, ds.position), {
+            "static_pass": f"{len(stops)} stops along the path; their mass parameters predict w_g + w_o at every "
+                           "motion sample (eqs 4.29-4.30)"}
+
 def stops_from_windows(windows: list[list[Sample]], joint_names, source: str):
     """:class:`identification.mass.Stops` from the samples of each stop (mean, count, scatter): the
     oversampled, averaged static wrench of thesis 4.2.2."""
