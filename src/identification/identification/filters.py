@@ -114,6 +114,7 @@ class DoubleFilter:
         return self._fs_static(w_static)
 
     def regressor(self, G: np.ndarray | None, H: np.ndarray) -> np.ndarray:
+        """The filtered regressor ((G)_l - l (H~ - (H~)_l))_d of the next chunk (eq 4.26, per sampling model)."""
         H = np.asarray(H, float)
         l = self.l
         if self.sampling == "sensor":

@@ -35,6 +35,7 @@ RESIDUAL_PREFIX = 200_000
 
 
 def sample_period(t: np.ndarray, source: str = "data") -> float:
+    """The constant sample period of ``t`` (DataError for irregular or non-increasing time)."""
     dt = np.diff(t)
     if dt.size == 0:
         raise DataError(f"{source}: a single sample; inertial identification needs a time series")

@@ -28,6 +28,7 @@ class RankDeficientError(ValueError):
 
 @dataclass
 class LsqResult:
+    """The least-squares estimate of the base parameters with its covariance and fit statistics (eqs 4.15, 4.34)."""
     x: np.ndarray
     cov: np.ndarray
     std: np.ndarray
@@ -44,6 +45,7 @@ class LsqResult:
 
     @property
     def dof(self) -> int:
+        """Degrees of freedom of the residuals (rows minus parameters)."""
         return int(self.rows.sum() - len(self.x))
 
 
@@ -69,6 +71,7 @@ class AxisLeastSquares:
         self.rows += Y.shape[0]
 
     def rss(self, x: np.ndarray) -> np.ndarray:
+        """Residual sum of squares per axis of the estimate ``x``, from the accumulated Gram matrices."""
         v = np.concatenate([x, [-1.0]])
         return np.maximum(np.einsum("i,aij,j->a", v, self.M, v), 0.0)
 

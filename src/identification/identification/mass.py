@@ -39,6 +39,7 @@ class Stops:
         return len(self.count)
 
     def select(self, index) -> "Stops":
+        """The stops at ``index``."""
         return Stops(self.position[index], self.wrench[index], self.count[index], self.scatter[index],
                      self.time[index], self.joint_names, self.source)
 
@@ -251,6 +252,7 @@ def thesis_poses(model, stops: int = 50, **kw) -> tuple[np.ndarray, dict]:
 
 # ---------------------------------------------------------------------------------- identification
 def moving_joints(position: np.ndarray, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
+    """(joints whose stops span more than ``tolerance``, median position of each joint)."""
     span = position.max(axis=0) - position.min(axis=0)
     return span > tolerance, np.median(position, axis=0)
 

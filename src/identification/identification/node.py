@@ -503,6 +503,7 @@ def _spin(node: IdentificationNode, executor) -> None:
 
 
 def main(argv=None) -> int:
+    """The ``identification`` executable: run the node until it is done; its exit status."""
     made: list[IdentificationNode] = []
 
     def make():

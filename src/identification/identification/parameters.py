@@ -46,28 +46,34 @@ class ParameterSpace:
 
     @classmethod
     def from_model(cls, model, kind: str, offsets: bool = False) -> "ParameterSpace":
+        """The parameter space of ``model``'s bodies: ``kind`` 'mass' or 'inertial', optional sensor offsets."""
         if kind not in KINDS:
             raise ValueError(f"parameter kind must be one of {list(KINDS)}, got {kind!r}")
         return cls(tuple(body_links(model)), tuple(model.joint_names), kind, bool(offsets))
 
     @property
     def per_body(self) -> int:
+        """Standard parameters per body (4 mass, 10 inertial)."""
         return KINDS[self.kind]
 
     @property
     def n_bodies(self) -> int:
+        """Bodies carried by the sensor (the pedestal and one per joint)."""
         return len(self.bodies)
 
     @property
     def n_physical(self) -> int:
+        """Standard parameters of the bodies (without offsets)."""
         return self.per_body * self.n_bodies
 
     @property
     def size(self) -> int:
+        """Length of the parameter vector (offsets included)."""
         return self.n_physical + (6 if self.offsets else 0)
 
     @property
     def names(self) -> list[str]:
+        """Name of every standard parameter, in vector order."""
         out = []
         for body in self.bodies:
             out += _kind_names(body, self.per_body)

@@ -58,6 +58,7 @@ def _clean(obj):
 
 @dataclass
 class Identification:
+    """One identification (thesis chapter 4): base parameters, their fit, data, method, validation, the written links and what makes them trustworthy or not."""
     kind: str
     model: object
     base: BaseParameters
@@ -82,14 +83,17 @@ class Identification:
 
     @property
     def std(self) -> np.ndarray:
+        """Standard deviations of the base parameters (from the noise, or from the residuals)."""
         return self.lsq.std
 
     @property
     def names(self) -> list[str]:
+        """Leading standard parameter of each base parameter."""
         return self.base.names
 
     @property
     def expressions(self) -> list[str]:
+        """Readable combination of standard parameters of each base parameter (eq 4.14)."""
         return self.base.expressions
 
     def truth(self, model=None, offset=None) -> np.ndarray:
@@ -98,6 +102,7 @@ class Identification:
         return self.base.map(self.base.space.true_vector(model, offset))
 
     def table(self, truth: np.ndarray | None = None) -> str:
+        """The parameter table (value, std, optionally the truth and error/std, expression)."""
         lines = [f"{'#':>3} {'value':>12} {'std':>10} " + (f"{'true':>12} {'err/std':>8} " if truth is not None else "")
                  + "expression"]
         for i, (v, s, e) in enumerate(zip(self.values, self.std, self.expressions)):
@@ -109,6 +114,7 @@ class Identification:
         return "\n".join(lines)
 
     def to_dict(self) -> dict:
+        """The parameter file's content (plain types), laid out as in the module docstring."""
         model = self.model
         out = {
             "kind": self.kind,
@@ -153,6 +159,7 @@ class Identification:
         return _clean(out)
 
     def save(self, path: str | Path, header: str = "") -> None:
+        """Write the parameter YAML, ``header`` as a comment block on top."""
         text = yaml.safe_dump(self.to_dict(), sort_keys=False, width=140)
         comment = "".join(f"# {line}\n" if line else "#\n" for line in header.splitlines())
         Path(path).write_text(comment + text)
@@ -168,4 +175,5 @@ def load(path: str | Path) -> dict:
 
 
 def axis_dict(values) -> dict:
+    """Six per-axis values as {fx: .., ..., mz: ..}."""
     return {a: float(v) for a, v in zip(AXES, values)}
