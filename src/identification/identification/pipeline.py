@@ -200,7 +200,7 @@ def summary(result) -> str:
     fit = result.fit or {}
     if "delta_chi2" in fit:
         lines.append(f"physically consistent fit: delta chi-square {fit['delta_chi2']:.4g} against the unconstrained "
-                     f"least squares" + (f", weighted loss +{100 * fit['loss_increase']:.3g} %" if "loss_increase" in fit
+                     f"least squares" + (f", weighted loss {100 * fit['loss_increase']:+.3g} %" if "loss_increase" in fit
                                           else ""))
     lines.append(result.table())
     rt = result.round_trip
