@@ -25,10 +25,18 @@ class ServoValve:
     def reset(self) -> None:
         self.torque[:] = 0.0
 
+    def _alpha(self, dt: float) -> np.ndarray:
+        """The lag's exact one-step gain 1 - exp(-dt / tc) (1 where tc = 0), kept while dt and the
+        time constants stay the same (they are set per run, the step is taken 1000 times a second)."""
+        key = (dt, self.time_constant.tobytes())
+        if getattr(self, "_alpha_key", None) != key:
+            tc = self.time_constant
+            self._alpha_value = np.where(tc > 0, 1.0 - np.exp(-dt / np.where(tc > 0, tc, 1.0)), 1.0)
+            self._alpha_key = key
+        return self._alpha_value
+
     def step(self, command: np.ndarray, dt: float) -> np.ndarray:
         """Advance by dt under ``command``; returns the actuator torque for this step."""
         past_band = np.sign(command) * np.maximum(np.abs(command) - self.dead_band, 0.0)
-        tc = self.time_constant
-        alpha = np.where(tc > 0, 1.0 - np.exp(-dt / np.where(tc > 0, tc, 1.0)), 1.0)
-        self.torque = self.torque + alpha * (past_band - self.torque)
+        self.torque = self.torque + self._alpha(dt) * (past_band - self.torque)
         return self.torque

@@ -80,6 +80,17 @@ class ArmSimNode(Node):
             f"mode {mode}, control period {self.sim.config.control_period * 1e3:.1f} ms, "
             f"physics {self.params['physics_rate']:.0f} Hz, total mass {self.model.total_mass():.3f} kg")
 
+    def compose_refusal(self) -> str | None:
+        """Why this node cannot share an executor (basesense.compose), or None: free mode runs
+        its own loop."""
+        if self.params["mode"] == "free":
+            return "mode 'free' runs its own loop; run arm_sim in a process of its own"
+        return None
+
+    def destroy_node(self):
+        self.sim.close()
+        return super().destroy_node()
+
     # ------------------------------------------------------------ parameters
     def _set_order(self, order: list[str]) -> None:
         self.order_to_urdf = np.array([order.index(n) for n in self.joint_names])

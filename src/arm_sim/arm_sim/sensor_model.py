@@ -38,6 +38,7 @@ class SensorModel:
         self._rng = np.random.default_rng(self.seed)
         self._filtered: np.ndarray | None = None
         self._time = 0.0
+        self._alpha_for: tuple[float, float] | None = None
 
     def filter(self, wrench: np.ndarray | None, dt: float) -> None:
         """Feed one physics step of the true wrench through the sensor's bandwidth.
@@ -50,8 +51,10 @@ class SensorModel:
         if self._filtered is None or self.bandwidth == 0.0:
             self._filtered = np.array(wrench, dtype=float)
             return
-        alpha = 1.0 - np.exp(-2.0 * np.pi * self.bandwidth * dt)
-        self._filtered += alpha * (wrench - self._filtered)
+        if self._alpha_for != (self.bandwidth, dt):  # the exact one-step gain of the first-order lag
+            self._alpha = 1.0 - np.exp(-2.0 * np.pi * self.bandwidth * dt)
+            self._alpha_for = (self.bandwidth, dt)
+        self._filtered += self._alpha * (wrench - self._filtered)
 
     def read(self) -> np.ndarray:
         """One sample: what the sensor reports now."""

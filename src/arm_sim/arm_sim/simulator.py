@@ -19,7 +19,7 @@ from arm_sim.environment import Surface
 from arm_sim.friction import FrictionModel, NoFriction
 from arm_sim.hydraulics import ServoValve
 from arm_sim.sensor_model import SensorModel
-from arm_sim.world import ArmWorld
+from arm_sim.world import ArmWorld, StepResult
 
 
 @dataclass
@@ -106,6 +106,7 @@ class ArmSimulator:
         self.n = len(config.joint_names)
         self.world = ArmWorld(config.urdf, config.joint_names, config.rotor_inertia, config.physics_dt)
         self.encoder = Encoder(config.encoder_resolution)
+        self._friction_models = None
         self.reset(config.initial_positions)
 
     def close(self) -> None:
@@ -144,21 +145,28 @@ class ArmSimulator:
         held = self._queue.popleft()
         surface = cfg.surface if cfg.surface is not None and cfg.surface.enabled else None
         contact = surface.force if surface is not None else None
-        filtered = cfg.sensor.bandwidth > 0
+        sensor, valve, dt, world, friction = cfg.sensor, cfg.valve, cfg.physics_dt, self.world, self._friction
+        # The base wrench is needed at every step only when the sensor's low pass integrates it;
+        # an ideal sensor reads the last step's.
+        filtered = sensor.bandwidth > 0
+        last = cfg.substeps - 1
         for k in range(cfg.substeps):
-            if cfg.valve is not None:
-                self._actuator = cfg.valve.step(held, cfg.physics_dt)
-            else:
-                self._actuator = held
-            last = k == cfg.substeps - 1
-            result = self.world.step(self._actuator, self._friction, contact, need_wrench=filtered or last)
-            cfg.sensor.filter(result.base_wrench, cfg.physics_dt)
+            actuator = held if valve is None else valve.step(held, dt)
+            step = world.advance(actuator, friction, contact, filtered or k == last)
+            sensor.filter(step[3], dt)
+        self._actuator = actuator
         self.step_count += 1
-        self._sample = self._make_sample(result)
+        q1, v1, a, wrench, applied, friction_torque, force = step
+        self._sample = self._make_sample(StepResult(q=q1, v=v1, a=a, base_wrench=wrench,
+                                                    transmitted=applied + friction_torque,
+                                                    friction=friction_torque, contact_force=force))
         return self._sample
 
     def _friction(self, v: np.ndarray) -> np.ndarray:
-        return np.array([model.magnitude(s) for model, s in zip(self.config.friction, v)])
+        models = self.config.friction
+        if models is not self._friction_models:  # the node replaces the list on a parameter change
+            self._friction_models, self._magnitudes = models, [m.magnitude for m in models]
+        return np.array([magnitude(s) for magnitude, s in zip(self._magnitudes, v.tolist())])
 
     def _make_sample(self, result) -> Sample:
         cfg = self.config

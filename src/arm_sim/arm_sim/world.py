@@ -24,9 +24,13 @@ from pathlib import Path
 
 import numpy as np
 import pybullet as pb
+from numpy.linalg import _umath_linalg
 
 SENSOR_JOINT = "base_ft_sensor_joint"
 HOLD_SPEED = 1e-6  # rad/s: below this a joint counts as held by stiction for the rotor-inertia solve
+_Z6 = [0.0] * 6  # the six virtual joints of the twin are held at 0
+_ZERO3 = np.zeros(3)
+_ZERO3.flags.writeable = False
 _VIRTUAL = (("px", "prismatic", "1 0 0"), ("py", "prismatic", "0 1 0"), ("pz", "prismatic", "0 0 1"),
             ("rx", "revolute", "1 0 0"), ("ry", "revolute", "0 1 0"), ("rz", "revolute", "0 0 1"))
 
@@ -42,6 +46,12 @@ class StepResult:
     transmitted: np.ndarray  # N·m, torque each joint transmitted to its link (actuator - friction - J·qdd)
     friction: np.ndarray  # N·m, friction torque acting on each joint (signed)
     contact_force: np.ndarray  # N, force the surface applied to the contact point
+
+
+def _solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """x with A x = b for one vector: the LAPACK gufunc ``np.linalg.solve`` calls, without its ~8 us
+    of Python wrapping per call (same routine, so the same bits; A is never singular here)."""
+    return _umath_linalg.solve1(A, b, signature="dd->d")
 
 
 def _cross(a, b) -> np.ndarray:
@@ -184,27 +194,39 @@ class ArmWorld:
 
     # ------------------------------------------------------------------ dynamics
     def _twin_id(self, q, v, a) -> np.ndarray:
-        z = [0.0] * 6
+        z = _Z6
         return np.array(pb.calculateInverseDynamics(self.twin, z + list(q), z + list(v), z + list(a),
                                                     physicsClientId=self.twin_client))
 
-    def _rotor_correction(self, q, v, tau, friction_mag) -> np.ndarray:
-        """J·qdd for the sliding joints, from (M + J) qdd = tau - h - friction (see module doc).
+    def _rotor_correction(self, q, v, tau, friction_mag) -> np.ndarray | None:
+        """J·qdd for the sliding joints, from (M + J) qdd = tau - h - friction (see module doc);
+        None when there is none (no rotor inertia, or every joint held).
 
         Held joints (|v| < HOLD_SPEED) get qdd = 0: their rows and columns are replaced by identity.
         """
-        held = np.abs(v) < HOLD_SPEED
-        if not self._has_rotor or held.all():
-            return self._zero_vec
-        A = np.array(pb.calculateMassMatrix(self.body, list(q), physicsClientId=self.client))
+        if not self._has_rotor:
+            return None
+        held = [abs(s) < HOLD_SPEED for s in v.tolist()]
+        if all(held):
+            return None
+        A = np.array(pb.calculateMassMatrix(self.body, q.tolist(), physicsClientId=self.client))
         A += self._rotor_diag
         rhs = tau - self._twin_id(q, v, self._zeros)[6:] - friction_mag * np.sign(v)
-        if held.any():
+        if held.count(False) == 1:
+            # One sliding joint i: (M_ii + J_i) qdd_i = rhs_i, a division. LAPACK's LU of the
+            # masked system below does exactly this division (tests/arm_sim/test_models.py), so
+            # the shortcut changes no bit of the motion.
+            i = held.index(False)
+            correction = np.zeros(self.n)
+            correction[i] = self.rotor_inertia[i] * (rhs[i] / A[i, i])
+            return correction
+        if any(held):
+            held = np.array(held)
             A[held, :] = 0.0
             A[:, held] = 0.0
             A[held, held] = 1.0
             rhs[held] = 0.0
-        return self.rotor_inertia * np.linalg.solve(A, rhs)
+        return self.rotor_inertia * _solve(A, rhs)
 
     def step_static(self, q: np.ndarray) -> StepResult:
         """The ground truth of the arm held at rest at q (no step is taken)."""
@@ -221,12 +243,21 @@ class ArmWorld:
         ``contact_force_fn(pos, vel) -> F`` (sensor frame) or None. Without ``need_wrench`` the
         base wrench (one inverse-dynamics call) is not computed and is returned as None.
         """
-        q, v = self.state()
-        friction_mag = friction_fn(v)
-        tau = np.asarray(actuator_torque, dtype=float)
-        applied = tau - self._rotor_correction(q, v, tau, friction_mag)
-        force = np.zeros(3)
-        point = np.zeros(3)
+        q1, v1, a, wrench, applied, friction, force = self.advance(
+            np.asarray(actuator_torque, dtype=float), friction_fn, contact_force_fn, need_wrench)
+        return StepResult(q=q1, v=v1, a=a, base_wrench=wrench, transmitted=applied + friction,
+                          friction=friction, contact_force=force)
+
+    def advance(self, tau: np.ndarray, friction_fn, contact_force_fn=None, need_wrench: bool = True):
+        """:meth:`step` without building its StepResult (the simulator's inner loop): the tuple
+        (q, v, a, base wrench or None, applied actuator torque, friction torque, contact force)."""
+        q, v = self._state or self.state()
+        friction_mag = np.asarray(friction_fn(v), dtype=float)
+        correction = self._rotor_correction(q, v, tau, friction_mag)
+        applied = tau if correction is None else tau - correction
+        force = _ZERO3
+        point = _ZERO3
+        client = self.client
         if contact_force_fn is not None:
             point, vel = self.tool_state()
             force = contact_force_fn(point, vel)
@@ -234,17 +265,18 @@ class ArmWorld:
                 R = self._sensor_rot
                 pb.applyExternalForce(self.body, self.tool_link, list(R @ force),
                                       list(R @ point + self._sensor_pos), pb.WORLD_FRAME,
-                                      physicsClientId=self.client)
+                                      physicsClientId=client)
         pb.setJointMotorControlArray(self.body, self.joint_index, pb.VELOCITY_CONTROL,
-                                     targetVelocities=self._zeros, forces=list(friction_mag),
-                                     physicsClientId=self.client)
+                                     targetVelocities=self._zeros, forces=friction_mag.tolist(),
+                                     physicsClientId=client)
         pb.setJointMotorControlArray(self.body, self.joint_index, pb.TORQUE_CONTROL,
-                                     forces=list(applied), physicsClientId=self.client)
-        pb.stepSimulation(physicsClientId=self.client)
-        states = pb.getJointStates(self.body, self.joint_index, physicsClientId=self.client)
-        q1 = np.array([s[0] for s in states])
-        v1 = np.array([s[1] for s in states])
-        friction = np.array([s[3] for s in states])
+                                     forces=applied.tolist(), physicsClientId=client)
+        pb.stepSimulation(physicsClientId=client)
+        positions, velocities, _, motor = zip(*pb.getJointStates(self.body, self.joint_index,
+                                                                 physicsClientId=client))
+        q1 = np.array(positions)
+        v1 = np.array(velocities)
+        friction = np.array(motor)
         self._state = (q1, v1)
         a = (v1 - v) / self.dt
         wrench = None
@@ -252,5 +284,4 @@ class ArmWorld:
             wrench = -self._twin_id(q, v, a)[:6]
             if contact_force_fn is not None:
                 wrench += np.concatenate([force, _cross(point, force)])
-        return StepResult(q=q1, v=v1, a=a, base_wrench=wrench, transmitted=applied + friction,
-                          friction=friction, contact_force=force)
+        return q1, v1, a, wrench, applied, friction, force

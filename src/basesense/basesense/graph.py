@@ -17,11 +17,16 @@ Graph file (YAML)::
           joint_states: /arm/joint_states
         env: {SIM_SEED: "3"}      # optional; on top of the top-level env
         args: [--verbose]         # optional; before --ros-args
+        process: loop             # optional; nodes naming the same process share one
+                                  # (basesense.compose: one executor, in-process hand-offs)
 
 Each node becomes the command line::
 
     <prefix>/lib/<package>/<executable> [args...] --ros-args -r __node:=<name> [-r __ns:=<ns>]
         [--params-file <file>]... [-p <name>:=<value>]... [-r <from>:=<to>]...
+
+Nodes without ``process:`` run one process each (the default, as ``ros2 run`` would); ``basesense
+launch --compose`` puts every node without one into a single process.
 
 Load with :meth:`Graph.load` (file) or :meth:`Graph.from_dict`; run with
 :class:`basesense.launch.LaunchedGraph`.
@@ -41,7 +46,7 @@ from .ros_env import CommandError, full_node_name
 from basesense_ros.param_spec import flatten
 
 NODE_KEYS = {"package", "executable", "name", "namespace", "params_files", "parameters",
-             "remappings", "env", "args"}
+             "remappings", "env", "args", "process"}
 GRAPH_KEYS = {"nodes", "env"}
 
 
@@ -98,6 +103,7 @@ class NodeSpec:
     remappings: dict[str, str] = field(default_factory=dict)
     env: dict[str, str] = field(default_factory=dict)
     args: list[str] = field(default_factory=list)
+    process: str = ""  # a group name: nodes naming the same one run in one process
 
     def __post_init__(self) -> None:
         if not self.name:
@@ -158,7 +164,8 @@ class NodeSpec:
                    name=str(data.get("name") or ""), namespace=str(data.get("namespace") or ""),
                    params_files=paths, parameters=dict(parameters),
                    remappings=_str_map(data.get("remappings"), f"{where}.remappings"),
-                   env=_str_map(data.get("env"), f"{where}.env"), args=[str(a) for a in args])
+                   env=_str_map(data.get("env"), f"{where}.env"), args=[str(a) for a in args],
+                   process=str(data.get("process") or ""))
 
 
 @dataclass
@@ -177,6 +184,21 @@ class Graph:
             seen.add(node.full_name)
         if not self.nodes:
             raise CommandError("the graph has no nodes")
+
+    def processes(self, compose: bool = False) -> dict[str, list[NodeSpec]]:
+        """The processes to start: name -> its nodes. A node without ``process:`` gets one of its
+        own named after it, or with ``compose`` joins the others in one named ``graph``."""
+        groups: dict[str, list[NodeSpec]] = {}
+        for node in self.nodes:
+            groups.setdefault(node.process or ("graph" if compose else node.name), []).append(node)
+        names = {n.name for n in self.nodes}
+        for group, members in groups.items():
+            if group in names and [m.name for m in members] != [group]:
+                raise CommandError(f"process {group!r} has the name of another node; name it differently")
+            if len(members) > 1 and any(m.args or m.env for m in members):
+                raise CommandError(f"process {group!r}: a node sharing a process takes no 'args' or "
+                                   f"'env' of its own ({', '.join(m.name for m in members if m.args or m.env)})")
+        return groups
 
     def node(self, name: str) -> NodeSpec:
         for node in self.nodes:

@@ -1,4 +1,5 @@
-"""``basesense launch <graph.yaml>``: start a graph of nodes, one process each; stop it cleanly.
+"""``basesense launch <graph.yaml>``: start a graph of nodes, one process each (or, for the nodes of
+a ``process:`` group or with ``--compose``, several in one: :mod:`basesense.compose`); stop it cleanly.
 
 The graph file format is described in :mod:`basesense.graph`.
 
@@ -32,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import json
 import os
 import signal
 import subprocess
@@ -86,18 +88,35 @@ def default_run_dir(root: Path | str = "runs", kind: str = "launch") -> Path:
     raise CommandError(f"cannot create a run folder under {root}")
 
 
+def compose_command(specs: list[NodeSpec]) -> list[str]:
+    """The command of one process running ``specs`` together (:mod:`basesense.compose`)."""
+    from .compose import ComposeError, entry_point
+
+    for spec in specs:  # fail fast on a node that has no executable
+        try:
+            entry_point(spec.package, spec.executable)
+        except ComposeError as err:
+            raise CommandError(str(err)) from None
+    nodes = [{"package": s.package, "executable": s.executable, "name": s.name,
+              "ros_args": s.ros_args()[len(s.args):]} for s in specs]
+    return [sys.executable, "-m", "basesense.compose", json.dumps(nodes)]
+
+
 def _restore_default_signals() -> None:  # runs in the child between fork and exec
     signal.signal(signal.SIGINT, signal.SIG_DFL)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 class NodeProcess:
-    """One running node: its :class:`~basesense.graph.NodeSpec`, process and log file."""
+    """One running process: its node(s) (:class:`~basesense.graph.NodeSpec`; ``spec`` is the first),
+    process and log file. ``name`` is the node's name, or the group's for composed nodes."""
 
     def __init__(self, spec: NodeSpec, command: list[str], env: dict[str, str], log_path: Path,
-                 echo: TextIO | None, echo_lock: threading.Lock):
+                 echo: TextIO | None, echo_lock: threading.Lock, specs: list[NodeSpec] | None = None,
+                 name: str | None = None):
         self.spec = spec
-        self.name = spec.name
+        self.specs = specs or [spec]
+        self.name = name or spec.name
         self.command = command
         self.log_path = log_path
         self._echo = echo
@@ -129,6 +148,13 @@ class NodeProcess:
                         except (OSError, ValueError):
                             pass
         self.popen.stdout.close()
+
+    @property
+    def label(self) -> str:
+        """How messages name it: ``node '/x'``, or ``process 'g' (nodes /a, /b)``."""
+        if len(self.specs) == 1:
+            return f"node {self.spec.full_name!r}"
+        return f"process {self.name!r} (nodes {', '.join(s.full_name for s in self.specs)})"
 
     @property
     def returncode(self) -> int | None:
@@ -167,6 +193,9 @@ class LaunchedGraph:
         echo: stream to copy every output line to, prefixed ``[name]`` (None: logs only).
         interrupt: an event that, once set, makes :meth:`start` and :meth:`wait` return early.
         stop_timeouts: seconds to wait after SIGINT, SIGTERM, SIGKILL.
+        compose: run every node without a ``process:`` group in one process (``--compose``).
+
+    ``processes`` maps each node's name to its :class:`NodeProcess` (composed nodes share one).
 
     ``start()`` (or entering the ``with`` block) starts the nodes and waits until they are all
     up; it raises :class:`LaunchError` (after stopping what it started) if one dies or is not
@@ -176,8 +205,10 @@ class LaunchedGraph:
     def __init__(self, graph: Graph | str | Path, *, run_dir: Path | str | None = None,
                  domain_id: int | None = None, ready_timeout: float = DEFAULT_READY_TIMEOUT,
                  echo: TextIO | None = None, interrupt: threading.Event | None = None,
-                 stop_timeouts: tuple[float, float, float] = DEFAULT_STOP_TIMEOUTS):
+                 stop_timeouts: tuple[float, float, float] = DEFAULT_STOP_TIMEOUTS,
+                 compose: bool = False):
         self.graph = graph if isinstance(graph, Graph) else Graph.load(graph)
+        self.compose = compose
         self._requested_domain = domain_id
         self._requested_run_dir = run_dir
         self.ready_timeout = ready_timeout
@@ -187,6 +218,7 @@ class LaunchedGraph:
         self.domain_id: int | None = None
         self.run_dir: Path | None = None
         self.processes: dict[str, NodeProcess] = {}
+        self._groups: dict[str, NodeProcess] = {}
         self.returncodes: dict[str, int | None] = {}
         self._reservation: DomainReservation | None = None
         self._echo_lock = threading.Lock()
@@ -207,7 +239,9 @@ class LaunchedGraph:
 
     def start(self) -> LaunchedGraph:
         # Resolve every executable before starting anything: a typo fails fast, nothing to stop.
-        commands = {n.name: n.command() for n in self.graph.nodes}
+        groups = self.graph.processes(self.compose)
+        commands = {g: members[0].command() if len(members) == 1 else compose_command(members)
+                    for g, members in groups.items()}
         self._reservation = reserve_domain_id(self._requested_domain)
         self.domain_id = self._reservation.domain_id
         if self._requested_run_dir is None:
@@ -218,14 +252,17 @@ class LaunchedGraph:
         self._say(f"ROS_DOMAIN_ID={self.domain_id} (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST); "
                   f"logs in {self.run_dir}")
         try:
-            for spec in self.graph.nodes:
+            for group, members in groups.items():
+                spec = members[0]
                 env = ros_child_env(self.domain_id, {**self.graph.env, **spec.env,
                                                      "ROS_LOG_DIR": self.run_dir / "ros_log"})
-                proc = NodeProcess(spec, commands[spec.name], env,
-                                   self.run_dir / f"{spec.name}.log", self.echo, self._echo_lock)
-                self.processes[spec.name] = proc
-                self._say(f"started {spec.full_name} (pid {proc.pid}): "
-                          f"{' '.join(commands[spec.name])}")
+                proc = NodeProcess(spec, commands[group], env, self.run_dir / f"{group}.log",
+                                   self.echo, self._echo_lock, specs=members, name=group)
+                self._groups[group] = proc
+                for member in members:
+                    self.processes[member.name] = proc
+                what = spec.full_name if len(members) == 1 else proc.label
+                self._say(f"started {what} (pid {proc.pid}): {' '.join(commands[group])}")
             self._write_processes()
             self._wait_ready()
         except BaseException:
@@ -240,8 +277,8 @@ class LaunchedGraph:
         self.stop()
 
     def poll(self) -> NodeProcess | None:
-        """The first node found to have exited, or None while all run."""
-        for proc in self.processes.values():
+        """The first process found to have exited, or None while all run."""
+        for proc in self._groups.values():
             if not proc.alive():
                 return proc
         return None
@@ -250,7 +287,7 @@ class LaunchedGraph:
         """Raise :class:`LaunchError` naming the node if any node has exited."""
         dead = self.poll()
         if dead is not None:
-            raise LaunchError(f"node {dead.spec.full_name!r} exited "
+            raise LaunchError(f"{dead.label} exited "
                               f"({describe_exit(dead.returncode)}); log: {dead.log_path}",
                               dead.name, dead.returncode)
 
@@ -272,7 +309,7 @@ class LaunchedGraph:
         self._stopped = True
         steps = zip((signal.SIGINT, signal.SIGTERM, signal.SIGKILL), self.stop_timeouts)
         for signum, wait_s in steps:
-            alive = [p for p in self.processes.values() if p.alive()]
+            alive = [p for p in self._groups.values() if p.alive()]
             if not alive:
                 break
             if signum != signal.SIGINT:
@@ -285,9 +322,10 @@ class LaunchedGraph:
                     proc.popen.wait(max(0.0, end - time.monotonic()))
                 except subprocess.TimeoutExpired:
                     pass
-        for proc in self.processes.values():
+        for proc in self._groups.values():
             proc.join_output()
-            self.returncodes[proc.name] = proc.returncode
+        for name, proc in self.processes.items():
+            self.returncodes[name] = proc.returncode
         if self.processes:
             self._write_processes()
         if self._reservation is not None:
@@ -309,9 +347,9 @@ class LaunchedGraph:
         data = {
             "domain_id": self.domain_id,
             "graph": str(self.graph.source) if self.graph.source else None,
-            "nodes": {name: {"full_name": p.spec.full_name, "pid": p.pid,
+            "nodes": {name: {"full_name": self.graph.node(name).full_name, "pid": p.pid,
                              "returncode": p.returncode, "log": str(p.log_path),
-                             "command": p.command}
+                             "command": p.command, **({"process": p.name} if len(p.specs) > 1 else {})}
                       for name, p in self.processes.items()},
         }
         tmp = self.run_dir / "processes.yaml.tmp"
@@ -319,7 +357,7 @@ class LaunchedGraph:
         tmp.replace(self.run_dir / "processes.yaml")
 
     def _wait_ready(self) -> None:
-        wanted = {p.spec.full_name: p for p in self.processes.values()}
+        wanted = {self.graph.node(name).full_name: p for name, p in self.processes.items()}
         end = time.monotonic() + self.ready_timeout
         with RosSession("launch", self.domain_id) as session:
             while True:
@@ -330,7 +368,7 @@ class LaunchedGraph:
                 dead = self.poll()
                 if dead is not None:
                     raise LaunchError(
-                        f"node {dead.spec.full_name!r} exited ({describe_exit(dead.returncode)}) "
+                        f"{dead.label} exited ({describe_exit(dead.returncode)}) "
                         f"before the graph came up; last lines of {dead.log_path}:\n"
                         f"{dead.log_tail()}", dead.name, dead.returncode)
                 if self.interrupt.is_set():
@@ -355,14 +393,15 @@ def launch(args: argparse.Namespace) -> int:
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     launched = LaunchedGraph(graph, run_dir=args.run_dir, domain_id=args.domain_id,
-                             ready_timeout=args.ready_timeout, echo=sys.stdout, interrupt=stop)
+                             ready_timeout=args.ready_timeout, echo=sys.stdout, interrupt=stop,
+                             compose=args.compose)
     dead = None
     try:
         launched.start()
         if not stop.is_set():
             dead = launched.wait()
         if dead is not None:
-            launched._say(f"node {dead.spec.full_name!r} (pid {dead.pid}) exited "
+            launched._say(f"{dead.label} (pid {dead.pid}) exited "
                           f"({describe_exit(dead.returncode)}); stopping the graph")
         elif received:
             launched._say(f"{signal.Signals(received[0]).name} received; stopping the graph")
@@ -372,7 +411,7 @@ def launch(args: argparse.Namespace) -> int:
             signal.signal(s, handler)
     launched._say("stopped: " + ", ".join(f"{n} {describe_exit(c)}" for n, c in codes.items()))
     if dead is not None and dead.returncode != 0:
-        raise LaunchError(f"node {dead.spec.full_name!r} failed "
+        raise LaunchError(f"{dead.label} failed "
                           f"({describe_exit(dead.returncode)}); log: {dead.log_path}",
                           dead.name, dead.returncode)
     return 0
@@ -389,4 +428,7 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--ready-timeout", type=float, default=DEFAULT_READY_TIMEOUT,
                         help=f"seconds to wait for every node to be discoverable "
                              f"(default {DEFAULT_READY_TIMEOUT:g})")
+    parser.add_argument("--compose", action="store_true",
+                        help="run every node without a 'process:' group in one process, on one "
+                             "executor (in-process hand-offs instead of loopback DDS hops)")
     parser.set_defaults(func=launch)
