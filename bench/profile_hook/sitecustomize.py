@@ -1,10 +1,12 @@
 """Time accounting for a node process, loaded only by bench/lockstep_profile.py (it puts this folder
 on the PYTHONPATH of the graph's processes and sets BASESENSE_PROFILE to an output file).
 
-Wall time is split into: inside subscription/service/timer callbacks (by topic), inside
-``Publisher.publish`` (by topic, nested in the callbacks' time), inside ``ArmSimulator.advance`` and
-in the executor's wait for work (idle: the process waits for a message); what is left of the
-process's spinning time is the executor's own bookkeeping (building wait sets, taking messages).
+The main thread's CPU time (``time.thread_time``: on a loaded machine wall time would charge other
+processes' turns to whatever was running) is split into: inside subscription/timer callbacks (by
+topic), inside ``Publisher.publish`` (by topic, nested in the callbacks' time), inside
+``ArmSimulator.advance`` (nested too) and in the executor's wait for work; what is left of the
+spinning time is the executor's own bookkeeping (building wait sets, taking messages). The process's
+whole CPU time (DDS threads included) and the window's wall time are written beside it.
 """
 import json
 import os
@@ -13,7 +15,7 @@ import time
 OUT = os.environ.get("BASESENSE_PROFILE")
 
 if OUT:
-    clock = time.perf_counter
+    clock = time.thread_time
     totals: dict[str, list] = {}  # key -> [seconds, calls]
 
     def add(key: str, dt: float) -> None:
@@ -104,15 +106,16 @@ if OUT:
 
     import signal
 
-    window = [clock()]
+    window = [time.perf_counter(), time.process_time()]
 
     def start(*_):  # SIGUSR1: the measured window starts now
         totals.clear()
-        window[0] = clock()
+        window[:] = [time.perf_counter(), time.process_time()]
 
-    def dump(*_) -> None:  # SIGUSR2 (and at exit): write what the window holds
+    def dump(*_) -> None:  # SIGUSR2: write what the window holds
         with open(OUT, "w") as f:
-            json.dump({"pid": os.getpid(), "wall": clock() - window[0], "totals": totals}, f)
+            json.dump({"pid": os.getpid(), "wall": time.perf_counter() - window[0],
+                       "process_cpu": time.process_time() - window[1], "totals": totals}, f)
 
     signal.signal(signal.SIGUSR1, start)
     signal.signal(signal.SIGUSR2, dump)

@@ -197,11 +197,18 @@ class ArmSimNode(Node):
         self.pub_js.publish(m.joint_state(self.joint_names, stamp, s.position, s.velocity, s.effort))
         self.pub_wrench.publish(m.wrench_stamped(s.wrench, frame, stamp))
         self.pub_clock.publish(Clock(clock=stamp))
-        if self.params["publish_ground_truth"]:
+        if not self.params["publish_ground_truth"]:
+            return
+        # A ground-truth topic nobody reads is not built (with a volatile QoS a reader that joins
+        # later would not get past samples anyway).
+        if self.pub_true_js.get_subscription_count():
             self.pub_true_js.publish(m.joint_state(self.joint_names, stamp, s.true_position,
                                                    s.true_velocity, s.transmitted))
+        if self.pub_true_acc.get_subscription_count():
             self.pub_true_acc.publish(m.multiarray(s.true_acceleration))
+        if self.pub_true_wrench.get_subscription_count():
             self.pub_true_wrench.publish(m.wrench_stamped(s.true_wrench, frame, stamp))
+        if self.pub_contact.get_subscription_count():
             self.pub_contact.publish(m.wrench_stamped(np.concatenate([s.contact_force, np.zeros(3)]),
                                                       frame, stamp))
 

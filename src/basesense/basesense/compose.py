@@ -9,6 +9,11 @@ nodes of the group goes through the process's own DDS participant (Fast DDS deli
 without the loopback network) and is handled by the same executor, so a lockstep period pays
 in-process hand-offs instead of loopback DDS hops. One process per node stays the default.
 
+The executor (:class:`LoopExecutor`) serves the nodes' subscriptions from a wait set that holds only
+them, rebuilt cheaply each time; rclpy's own executor, which rebuilds a wait set of every entity of
+every node (parameter services, timers, events: its bookkeeping cost more than the lockstep
+callbacks themselves), is polled without blocking every few milliseconds for everything else.
+
 A node's class is found from its executable's console-script entry point (``<package>.node:main``):
 the one ``rclpy.node.Node`` subclass its module defines. A node that drives its own loop cannot
 share an executor: such a class says why in ``compose_refusal()`` (arm_sim in ``free`` mode), and the
@@ -67,10 +72,71 @@ def with_arguments(cls, ros_args: list[str]):
     return type(cls.__name__, (cls, OwnArguments), {"__module__": cls.__module__})
 
 
+class LoopExecutor:
+    """The composed nodes' executor: subscriptions first (see the module doc), the rest polled.
+
+    ``poll`` (s): how often rclpy's executor gets a non-blocking turn while messages flow (services,
+    timers, parameter events); ``idle`` (s): the longest wait for a message before it gets one anyway.
+    """
+
+    def __init__(self, nodes, context, poll: float = 0.005, idle: float = 0.01):
+        from rclpy.executors import SingleThreadedExecutor
+
+        self.nodes = list(nodes)
+        self.context = context
+        self.others = SingleThreadedExecutor(context=context)
+        for node in self.nodes:
+            self.others.add_node(node)
+        self.poll, self.idle_ns = poll, int(idle * 1e9)
+        self._subs: list = []
+        self._by_pointer: dict = {}
+        self._wait_set = None
+
+    def _subscriptions(self):
+        subs = [s for node in self.nodes for s in node.subscriptions]
+        if subs != self._subs:
+            from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+
+            self._subs = subs
+            self._by_pointer = {s.handle.pointer: s for s in subs}
+            self._wait_set = _rclpy.WaitSet(len(subs), 0, 0, 0, 0, 0, self.context.handle)
+        return subs
+
+    def spin_once(self) -> None:
+        import time
+
+        from rclpy.subscription import Subscription
+
+        subs = self._subscriptions()
+        wait_set = self._wait_set
+        wait_set.clear_entities()
+        for sub in subs:
+            wait_set.add_subscription(sub.handle)
+        wait_set.wait(self.idle_ns)
+        ready = wait_set.get_ready_entities("subscription")
+        for pointer in ready:
+            sub = self._by_pointer[pointer]
+            with sub.handle:
+                taken = sub.handle.take_message(sub.msg_type, sub.raw)
+            if taken is None:
+                continue
+            if sub._callback_type is Subscription.CallbackType.MessageOnly:
+                sub.callback(taken[0])
+            else:
+                sub.callback(*taken)
+        now = time.monotonic()
+        if not ready or now - getattr(self, "_polled", 0.0) >= self.poll:
+            self._polled = now
+            self.others.spin_once(timeout_sec=0.0)
+
+    def shutdown(self) -> None:
+        self.others.shutdown(timeout_sec=1.0)
+
+
 def main(argv: list[str] | None = None) -> int:
     import rclpy
     from rclpy.exceptions import ParameterException
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.executors import ExternalShutdownException
 
     argv = sys.argv if argv is None else argv
     if len(argv) != 2:
@@ -88,12 +154,10 @@ def main(argv: list[str] | None = None) -> int:
             refusal = getattr(node, "compose_refusal", lambda: None)()
             if refusal:
                 raise ComposeError(f"{spec['name']}: {refusal}")
-        executor = SingleThreadedExecutor()
-        for node in nodes:
-            executor.add_node(node)
+        executor = LoopExecutor(nodes, nodes[0].context)
         ending = [n for n in nodes if hasattr(n, "finished")]
         while rclpy.ok() and not any(n.finished for n in ending):
-            executor.spin_once(timeout_sec=0.1)
+            executor.spin_once()
         done = [n for n in ending if n.finished]
         code = getattr(done[0], "exit_code", 0) if done else 0
     except (KeyboardInterrupt, ExternalShutdownException):
