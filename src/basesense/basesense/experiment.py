@@ -33,6 +33,10 @@ NODE_PACKAGES = {"arm_sim": ("arm_sim", "arm_sim"), "ft_estimator": ("ft_estimat
                  "force_controller": ("force_control", "force_controller")}
 
 
+# The graph's nodes in one process (basesense.compose): the same lockstep samples at less CPU per period.
+COMPOSED = True
+
+
 def graph_for(files: dict[str, Path]) -> Graph:
     """The graph of one run: each node of ``files`` ({node: its params file}) as its own process."""
     nodes = []
@@ -173,7 +177,7 @@ def run_one(plan: RunPlan, run_dir: Path, topics: list[str] | None = None, timeo
     bag.parent.mkdir(parents=True, exist_ok=True)
     progress = Progress(plan.controller, plan.duration)
     clock = [0.0]
-    with LaunchedGraph(graph_for(files), run_dir=run_dir / "logs" / plan.controller) as graph:
+    with LaunchedGraph(graph_for(files), run_dir=run_dir / "logs" / plan.controller, compose=COMPOSED) as graph:
         with RosSession("experiment", graph.domain_id) as session:
             # reader history for the whole run: a recorder that falls behind loses nothing
             recorder = Recorder(bag, topics, session=session, log=lambda text: None,
