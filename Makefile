@@ -9,8 +9,9 @@ setup:
 demo: setup
 	$(ENV) basesense experiment $${EXPERIMENT:-puma-fine-triangle} && basesense report -o runs/report.md
 
+# Two workers (this machine has 2 cores), whole files per worker so a module's shared run is made once.
 test: setup
-	$(ENV) python -m pytest -m "slow or not slow" --durations=25 tests
+	$(ENV) python -m pytest -m "slow or not slow" -n 2 --dist loadfile --durations=25 tests
 
 test-fast: setup
 	$(ENV) python -m pytest tests

@@ -106,16 +106,17 @@ if OUT:
 
     import signal
 
-    window = [time.perf_counter(), time.process_time()]
+    window = [time.perf_counter(), time.process_time(), time.thread_time()]
 
-    def start(*_):  # SIGUSR1: the measured window starts now
+    def start(*_):  # SIGUSR1 (handled by the main thread): the measured window starts now
         totals.clear()
-        window[:] = [time.perf_counter(), time.process_time()]
+        window[:] = [time.perf_counter(), time.process_time(), time.thread_time()]
 
     def dump(*_) -> None:  # SIGUSR2: write what the window holds
         with open(OUT, "w") as f:
             json.dump({"pid": os.getpid(), "wall": time.perf_counter() - window[0],
-                       "process_cpu": time.process_time() - window[1], "totals": totals}, f)
+                       "process_cpu": time.process_time() - window[1],
+                       "main_thread_cpu": time.thread_time() - window[2], "totals": totals}, f)
 
     signal.signal(signal.SIGUSR1, start)
     signal.signal(signal.SIGUSR2, dump)

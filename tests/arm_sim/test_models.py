@@ -113,3 +113,28 @@ def test_offline_config_rejects_bad_values():
         offline_config("config/puma550.yaml", control_period=5.0)
     with pytest.raises(ValueError, match="whole multiple"):
         offline_config("config/puma550.yaml", control_period=0.0085)
+
+
+def test_one_sliding_joint_rotor_solve_is_the_division_lapack_does():
+    """The rotor-inertia solve (M + J) qdd = rhs with every joint but one held takes a shortcut:
+    qdd_i = rhs_i / (M_ii + J_i). It must be LAPACK's result to the bit (the stick-slip runs are
+    chaotic: one ulp of difference grows into a different run), for mass matrices the arms reach."""
+    import pybullet as pb
+
+    from arm_sim.world import _solve
+
+    rng = np.random.default_rng(5)
+    for params in ("config/puma550.yaml", "config/titan2.yaml"):
+        cfg, _ = offline_config(params)
+        sim = ArmSimulator(cfg)
+        world, n = sim.world, len(cfg.joint_names)
+        for _ in range(300):
+            q = rng.uniform(-2.0, 2.0, n)
+            A = np.array(pb.calculateMassMatrix(world.body, q.tolist(), physicsClientId=world.client))
+            A += np.diag(cfg.rotor_inertia)
+            rhs = rng.normal(0.0, 30.0, n)
+            i = int(rng.integers(n))
+            masked, b = np.eye(n), np.zeros(n)
+            masked[i, i], b[i] = A[i, i], rhs[i]
+            assert _solve(masked, b)[i] == rhs[i] / A[i, i]
+        sim.close()

@@ -149,3 +149,51 @@ def test_node_not_discoverable_in_time_is_named_and_stopped(tmp_path, ros_env):
     # the sleeper ignores SIGINT: it took SIGTERM
     assert launched.returncodes["sleeper"] == -signal.SIGTERM
     assert "sleeper ignoring SIGINT" in (tmp_path / "run" / "sleeper.log").read_text()
+
+
+COMPOSED = """
+env: {RCUTILS_COLORIZED_OUTPUT: "0"}
+nodes:
+  - {package: arm_sim, executable: arm_sim, name: arm_sim, params_files: [%(root)s/config/puma550.yaml],
+     parameters: {autostart: false}, process: loop}
+  - {package: ft_estimator, executable: ft_estimator, name: ft_estimator, process: loop,
+     parameters: {robot: puma550, mode: tare}}
+  - {package: joint_controllers, executable: joint_controller, name: joint_controller}
+"""
+
+
+@pytest.mark.slow
+def test_process_groups_and_compose_run_nodes_together_and_stop_cleanly(tmp_path, ros_env):
+    """A ``process:`` group is one process holding its nodes, each under its own name and its own
+    parameters; ``compose`` puts the rest in one more; both stop cleanly. (That a composed lockstep
+    graph gives the same samples as three processes: tests/basesense/test_experiment_twin.py, whose
+    experiments run composed.)"""
+    from experiments.paths import config_root
+
+    path = tmp_path / "graph.yaml"
+    path.write_text(COMPOSED % {"root": config_root()})
+    for compose, groups in ((False, {"loop": {"arm_sim", "ft_estimator"}, "joint_controller": {"joint_controller"}}),
+                            (True, {"loop": {"arm_sim", "ft_estimator"}, "graph": {"joint_controller"}})):
+        run = tmp_path / f"run-{compose}"
+        with LaunchedGraph(Graph.load(path), run_dir=run, domain_id=ros_env.domain_id, compose=compose) as launched:
+            pids = launched.pids
+            assert {g: {n for n, p in launched.processes.items() if p.name == g} for g in groups} == groups
+            assert pids["arm_sim"] == pids["ft_estimator"] != pids["joint_controller"]
+            with RosSession("test", launched.domain_id) as session:
+                assert session.wait_for_nodes(["/arm_sim", "/ft_estimator", "/joint_controller"], 20) == []
+        assert set(launched.returncodes.values()) == {0}, launched.returncodes
+        assert not [pid for pid in pids.values() if pid_alive(pid)]
+        nodes = yaml.safe_load((run / "processes.yaml").read_text())["nodes"]
+        assert nodes["arm_sim"]["process"] == nodes["ft_estimator"]["process"] == "loop"
+        assert "arm_sim: puma550" in (run / "loop.log").read_text()
+
+
+@pytest.mark.slow
+def test_compose_refuses_a_node_that_runs_its_own_loop(tmp_path, ros_env):
+    graph = Graph.from_dict({"nodes": [
+        {"package": "arm_sim", "executable": "arm_sim", "parameters": {"mode": "free"}},
+        {"package": "ft_estimator", "executable": "ft_estimator"}]})
+    launched = LaunchedGraph(graph, run_dir=tmp_path / "run", domain_id=ros_env.domain_id, compose=True)
+    with pytest.raises(LaunchError, match=r"process 'graph' \(nodes /arm_sim, /ft_estimator\) exited \(exit code 2\)"):
+        launched.start()
+    assert "mode 'free' runs its own loop" in (tmp_path / "run" / "graph.log").read_text()

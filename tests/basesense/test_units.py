@@ -282,3 +282,19 @@ def test_bag_info_of_a_written_bag(tmp_path, capsys):
     assert "Messages:          3" in out
     assert "Topic: /value | Type: std_msgs/msg/Float64 | Count: 3" in out
     assert "(1.000000000)" in out and "(2.000000000)" in out  # start, end
+
+
+def test_process_groups_of_a_graph():
+    from basesense.graph import Graph
+
+    g = Graph.from_dict({"nodes": [
+        {"package": "p", "executable": "a", "name": "a", "process": "loop"},
+        {"package": "p", "executable": "b", "name": "b", "process": "loop"},
+        {"package": "p", "executable": "c", "name": "c"}]})
+    assert {k: [n.name for n in v] for k, v in g.processes().items()} == {"loop": ["a", "b"], "c": ["c"]}
+    assert {k: [n.name for n in v] for k, v in g.processes(compose=True).items()} == {"loop": ["a", "b"], "graph": ["c"]}
+    with pytest.raises(CommandError, match="unknown key"):
+        Graph.from_dict({"nodes": [{"package": "p", "executable": "a", "procss": "x"}]})
+    with pytest.raises(CommandError, match="takes no 'args' or 'env'"):
+        Graph.from_dict({"nodes": [{"package": "p", "executable": "a", "process": "g", "args": ["-v"]},
+                                   {"package": "p", "executable": "b", "process": "g"}]}).processes()
