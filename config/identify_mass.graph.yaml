@@ -29,6 +29,7 @@ nodes:
         joint_1: pd                # the file's joint_1 torque loop needs ft_estimator; PD here
       trajectory:
         type: setpoint
+        setpoint: {wait: true}     # lockstep: each sample waits for the identification's stream
   - package: identification
     executable: identification
     name: identification

@@ -210,7 +210,8 @@ def live_run(tmp_path, identification: dict, timeout: float = 100.0) -> dict:
                             "sensor": {"noise_sigma": [0.0] * 6}}},
             {"package": "joint_controllers", "executable": "joint_controller", "name": "joint_controller",
              "params_files": ["controllers/puma550_table2_1.yaml"],
-             "parameters": {"controller": {"joint_1": "pd"}, "trajectory": {"type": "setpoint"}}},
+             "parameters": {"controller": {"joint_1": "pd"},
+                            "trajectory": {"type": "setpoint", "setpoint": {"wait": True}}}},
             {"package": "identification", "executable": "identification", "name": "identification",
              "params_files": ["identification.yaml"],
              "parameters": {"start_service": "/arm_sim/start", **identification}},
@@ -278,13 +279,6 @@ def test_live_mass_identification(tmp_path):
     assert "done: 12 base parameters, condition number" in log and "stop 12/12" in log
 
 
-# Intermittent (1 of 6 fresh-clone CI runs on 2026-12-17): the identification node streams its
-# setpoints a few samples ahead of the lockstep loop and the controller never waits for one, so how
-# the excitation reaches the arm depends on machine load; in that run the held joint 3 (PD, true
-# stiction) was knocked loose and slipped 1.35 deg (0.22 deg in the other runs, which share the same
-# start to the last digit), the node warned and, as documented, counted it as moving. One rerun; a
-# second failure fails the suite. Making the stream deterministic under load is left open (notes).
-@pytest.mark.flaky(reruns=1)
 @pytest.mark.slow
 def test_live_inertial_identification(tmp_path):
     """Smoke test of mode inertial (not an accuracy benchmark: 10 s of data, a 40-evaluation excitation):

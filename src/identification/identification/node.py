@@ -652,23 +652,32 @@ class IdentificationNode(Node):
             self.started_loop = True  # samples flow: the start service has done its job
         if self._ready_to_run():
             self._start_program(self.ready, s.position)
+        lead = self.params["setpoint_lead"] * (self.period_ns or 0)
         if self.phase != "running" or self.program is None:
+            self._mark_stream(s.stamp + lead)
             return
         if self.recorder is not None:
             self.recorder.add(s.stamp / NS, s.position, s.wrench, s.velocity)
-        lead = self.params["setpoint_lead"] * (self.period_ns or 0)
         out = self.program.step(s, lead / NS)
         while self.program.completed and self.phase == "running":
             self._segment_done(*self.program.completed.pop(0))
         if self.phase != "running":
+            self._mark_stream(s.stamp + lead)
             return
         if out is None:
             self._start_identification()
+            self._mark_stream(s.stamp + lead)
             return
         # the desired state `setpoint_lead` samples ahead, stamped with that sample's time: joint_controller
         # applies it at that sample, so the arm follows the program sample by sample, not by DDS timing
         self.pub_setpoint.publish(m.joint_state(self.names, m.time_from_ns(s.stamp + lead), out[0], out[1]))
         self._set_progress(self.program.current.label, s.stamp)
+
+    def _mark_stream(self, stamp_ns: int) -> None:
+        """A joint_setpoint naming no joints (nothing changes) stamped ``stamp_ns``: a controller with
+        trajectory.setpoint.wait answers every sample up to it, so that lockstep loop runs at this
+        node's pace whatever the load, also while no program runs."""
+        self.pub_setpoint.publish(m.joint_state([], m.time_from_ns(stamp_ns)))
 
     # ------------------------------------------------------------------ phases
     def _tick(self) -> None:

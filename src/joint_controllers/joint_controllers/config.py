@@ -66,6 +66,10 @@ def base_params() -> list[Param]:
               "last joint_states sample takes effect at the first sample at or after its stamp (senders that "
               "stream ahead are followed sample by sample); unstamped (0), past or farther stamps act at once",
               0.0, 1e6, unit="s"),
+        Param("trajectory.setpoint.wait", False, "setpoint, lockstep: answer a sample only once a joint_setpoint "
+              "stamped at or after it has arrived (one naming no joints just marks how far the stream has "
+              "come), so a sender that streams ahead is followed the same way whatever the machine load; "
+              "if the sender stops, so does the loop"),
     ]
 
 

@@ -19,7 +19,9 @@ setpoint's velocities are dropped ``trajectory.setpoint.velocity_timeout`` s (tr
 after it took effect. Setpoints naming unknown joints, with mismatched lengths, non-finite values or
 positions outside the URDF limits are dropped whole, with a throttled warning; so are setpoints
 received under another trajectory type. After a time-source restart the arm holds its new start
-position until the next setpoint.
+position until the next setpoint. With ``trajectory.setpoint.wait`` a sample is answered only once a
+setpoint stamped at or after it has arrived (a setpoint naming no joints only marks the stream's
+progress): the one exception to "never waits", for senders that stream ahead in lockstep.
 
 LOCKSTEP CONTRACT (:mod:`basesense_ros.lockstep`, shared with force_controller): exactly one command
 per joint_states sample, never two for the same stamp. A sample is answered when it arrives if no
@@ -101,6 +103,8 @@ class JointControllerNode(Node):
         self.dropped = 0
         self.timeouts = 0
         self.late_setpoints = 0  # stamped setpoints that arrived after their sample
+        self.stream_ns = None  # trajectory.setpoint.wait: the latest stamp the setpoint stream has reached
+        self.awaiting: dict[int, tuple] = {}  # samples waiting for the stream to reach them
         qos = loop_qos()
         self.pub_cmd = self.create_publisher(Float64MultiArray, "effort_command", qos)
         self.pub_state = self.create_publisher(Float64MultiArray, "controller_state", qos)
@@ -208,6 +212,16 @@ class JointControllerNode(Node):
             self._warn(f"ignored joint_setpoint: trajectory.type is '{self.spec.type}' (set "
                        "trajectory.type:=setpoint to follow setpoints)")
             return
+        if self.params["trajectory.setpoint.wait"]:
+            stamp = m.stamp_ns(msg.header.stamp)
+            self.stream_ns = stamp if self.stream_ns is None else max(self.stream_ns, stamp)
+            if not msg.name:  # the stream's progress mark, no new desired values
+                self._answer_awaiting()
+                return
+        self._take_setpoint(msg)
+        self._answer_awaiting()
+
+    def _take_setpoint(self, msg: JointState) -> None:
         try:
             names = list(msg.name)
             unknown = [n for n in names if n not in self.names]
@@ -242,12 +256,22 @@ class JointControllerNode(Node):
                                    throttle_duration_sec=1.0)
         self._answer_all(answers)
 
+    def _answer_awaiting(self) -> None:
+        for stamp in sorted(s for s in self.awaiting if self.stream_ns is not None and s <= self.stream_ns):
+            self._answer(stamp, *self.awaiting.pop(stamp))
+
     def _restart(self) -> None:
+        self.awaiting.clear()
+        self.stream_ns = None
         self.controller.reset()
         self.t0 = self.base = self.trajectory = self.last_stamp = None
 
     # ------------------------------------------------------------ control
     def _answer(self, stamp: int, q: np.ndarray, v: np.ndarray, est, hold: bool = False) -> None:
+        if (self.params["trajectory.setpoint.wait"] and self.spec.type == "setpoint"
+                and (self.stream_ns is None or stamp > self.stream_ns)):
+            self.awaiting[stamp] = (q, v, est, hold)  # answered once the setpoint stream reaches it
+            return
         if self.t0 is None:
             self.t0, self.base = stamp, q.copy()
             try:
@@ -297,10 +321,10 @@ class JointControllerNode(Node):
 
     def _publish_diagnostics(self) -> None:
         status = DiagnosticStatus(name="joint_controller", hardware_id=self.params["robot"])
-        waiting = self.lockstep.waiting
+        waiting = self.lockstep.waiting + len(self.awaiting)
         status.level = DiagnosticStatus.WARN if (self.dropped or waiting) else DiagnosticStatus.OK
         status.message = (f"{self.dropped} messages dropped" if self.dropped else "ok") + \
-            (f", {waiting} samples waiting for estimated_joint_torque" if waiting else "")
+            (f", {waiting} samples waiting for estimated_joint_torque or joint_setpoint" if waiting else "")
         if self.timeouts:
             status.level = DiagnosticStatus.WARN
             status.message += f", {self.timeouts} samples answered without their estimate (timeout)"
