@@ -1,6 +1,6 @@
 """Benchmark (not a test): free-running arm_sim physics steps per second, with publishing over DDS,
 as a ratio to raw PyBullet stepping of the same URDF (per-step motor calls and state reads) measured
-in the same run. Goal (issue 2): ratio >= 0.5.
+in the same run. Goal (issues 2, 15): ratio >= 0.5.
 
     python bench/sim_rate.py [--robot puma550] [--seconds 5]
 """
@@ -57,21 +57,24 @@ def library_rate(config: str, periods: int) -> float:
     return rate
 
 
-def node_rate(config: str, seconds: float, substeps: int) -> float:
-    """Physics steps/s of the arm_sim node in free mode, counted from the samples it publishes."""
+def node_rate(config: str, seconds: float, physics_dt: float) -> float:
+    """Physics steps/s of the arm_sim node in free mode, from the sim time its joint_states stamps
+    advance per wall second (counting messages would measure this process: a reader starved of CPU
+    misses samples the node did publish)."""
     log = Path("/tmp/bench_sim_rate.log")
     sim = NodeProcess("arm_sim", "arm_sim", ["--ros-args", "--params-file", config, "-p", "mode:=free"], 91, log)
     probe = Probe(91)
-    stamps = []
+    last = []  # (wall, sim time) of the latest sample
     qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-    probe.node.create_subscription(JointState, "joint_states", lambda m: stamps.append(time.perf_counter()), qos)
+    probe.node.create_subscription(
+        JointState, "joint_states",
+        lambda m: last.append((time.perf_counter(), m.header.stamp.sec + m.header.stamp.nanosec * 1e-9)), qos)
     try:
-        probe.spin_until(lambda: len(stamps) > 50, 30)
-        first = len(stamps)
-        t0 = time.perf_counter()
+        probe.spin_until(lambda: len(last) > 50, 30)
+        w0, t0 = last[-1]
         probe.spin_until(lambda: False, seconds)
-        periods = len(stamps) - first
-        return periods * substeps / (time.perf_counter() - t0)
+        w1, t1 = last[-1]
+        return (t1 - t0) / physics_dt / (w1 - w0)
     finally:
         probe.close()
         sim.stop()
@@ -87,7 +90,7 @@ def main() -> int:
     urdf = str(urdf_path(args.robot))
     raw = raw_rate(urdf, 20000)
     lib = library_rate(config, 1000)
-    node = node_rate(config, args.seconds, cfg.substeps)
+    node = node_rate(config, args.seconds, cfg.physics_dt)
     raw_after = raw_rate(urdf, 20000)
     raw = 0.5 * (raw + raw_after)
     print(f"{'':34s}{'steps/s':>10s}{'ratio':>8s}")
