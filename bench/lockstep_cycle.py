@@ -45,7 +45,8 @@ qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 pub = node.create_publisher(JointState, sys.argv[3], qos)
 node.create_subscription(JointState, sys.argv[2], pub.publish, qos)
 try:
-    rclpy.spin(node)
+    while rclpy.ok():  # a bounded wait: see basesense_ros.spin
+        rclpy.spin_once(node, timeout_sec=0.1)
 except BaseException:
     pass
 """

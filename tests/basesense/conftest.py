@@ -76,7 +76,8 @@ def main():
     rclpy.init()
     node = Talker()
     try:
-        rclpy.spin(node)
+        while rclpy.ok():  # a bounded wait: see basesense_ros.spin
+            rclpy.spin_once(node, timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
@@ -121,7 +122,8 @@ def main():
     rclpy.init()
     node = Listener()
     try:
-        rclpy.spin(node)
+        while rclpy.ok():  # a bounded wait: see basesense_ros.spin
+            rclpy.spin_once(node, timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

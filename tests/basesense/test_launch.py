@@ -41,11 +41,6 @@ def _node_pids(run_dir) -> dict[str, int]:
     return {name: node["pid"] for name, node in data["nodes"].items()}
 
 
-# Intermittent: once in 5 fresh-clone CI runs (2026-12-17) the fixture talker (plain rclpy) had not
-# exited 5 s after SIGINT and 3 s after SIGTERM, and the launcher SIGKILLed it as designed (returncode
-# -9); 0 of 30 runs of this test in a loop reproduced it. Read as the known class of rclpy / Fast DDS
-# shutdown hangs (e.g. ros2/rclpy#944), not the launcher's. One rerun; a second failure fails the suite.
-@pytest.mark.flaky(reruns=1)
 @pytest.mark.slow
 def test_launch_comes_up_and_sigint_leaves_no_process(tmp_path, ros_env, processes, wait_for):
     run_dir = tmp_path / "run"

@@ -18,7 +18,6 @@ Services: ``~/start`` (Trigger, lockstep without autostart), ``~/reset`` (Trigge
 from __future__ import annotations
 
 import sys
-import time
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -135,17 +134,11 @@ class ArmSimNode(Node):
         self.started = True
         self._publish(self.sim.advance(self.command))
 
-    def run_free(self, executor, serve_every: float = 0.002) -> None:
-        """Free-running loop: advance as fast as possible, serving callbacks (commands, services,
-        parameters) between periods at most every ``serve_every`` s of wall time: one turn of
-        rclpy's executor costs about as much as a control period of physics."""
+    def run_free(self, executor) -> None:
+        """Free-running loop: advance as fast as possible, serving callbacks between periods."""
         self.started = True
-        served = 0.0
         while True:
-            now = time.monotonic()
-            if now - served >= serve_every:
-                executor.spin_once(timeout_sec=0.0)
-                served = now
+            executor.spin_once(timeout_sec=0.0)
             sample = self.sim.advance(self.command)
             if not self.context.ok():
                 return

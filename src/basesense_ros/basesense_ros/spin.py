@@ -14,6 +14,15 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
 
+def _spin(node: Node, executor: SingleThreadedExecutor) -> None:
+    """``executor.spin()`` with each wait bounded to 0.1 s. A process blocked in an unbounded wait
+    can miss the wake-up of rclpy's signal handling (seen: a plain rclpy.spin relay still waiting
+    minutes after SIGTERM, main thread in rcl_wait without timeout, rclpy's signal thread idle; a
+    second SIGTERM ended it), so the context's state is checked at least every 0.1 s."""
+    while node.context.ok():
+        executor.spin_once(timeout_sec=0.1)
+
+
 def main(name: str, make_node: Callable[[], Node], argv=None,
          spin: Callable[[Node, SingleThreadedExecutor], None] | None = None,
          close: Callable[[Node], None] | None = None) -> int:
@@ -24,7 +33,7 @@ def main(name: str, make_node: Callable[[], Node], argv=None,
         node = make_node()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        (spin or (lambda _node, ex: ex.spin()))(node, executor)
+        (spin or _spin)(node, executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except RuntimeError:
