@@ -9,7 +9,7 @@ from arm_sim.config import offline_config
 from arm_sim.simulator import ArmSimulator
 from arm_sim.world import ArmWorld
 from ft_estimator import (EstimatorConfig, SampleTerms, TorqueEstimator, dynamic_torques, proximal_form_torques,
-                          static_torques, tare_torques, torque_map)
+                          static_torques, tare_torques)
 from ft_estimator.identified import parse_parameters
 
 ROBOTS = ["puma550", "titan2", "testarm"]

@@ -6,7 +6,7 @@ import yaml
 
 from ident_helpers import inertial_data
 from identification.data import read_csv, write_bag, write_csv
-from identification.mass import find_stops, group_stops, identify_mass, thesis_poses
+from identification.mass import find_stops, identify_mass, thesis_poses
 from experiments.ident_sim import make_sim, rest_stops
 
 

@@ -80,6 +80,17 @@ class ArmSimNode(Node):
             f"mode {mode}, control period {self.sim.config.control_period * 1e3:.1f} ms, "
             f"physics {self.params['physics_rate']:.0f} Hz, total mass {self.model.total_mass():.3f} kg")
 
+    def compose_refusal(self) -> str | None:
+        """Why this node cannot share an executor (basesense.compose), or None: free mode runs
+        its own loop."""
+        if self.params["mode"] == "free":
+            return "mode 'free' runs its own loop; run arm_sim in a process of its own"
+        return None
+
+    def destroy_node(self):
+        self.sim.close()
+        return super().destroy_node()
+
     # ------------------------------------------------------------ parameters
     def _set_order(self, order: list[str]) -> None:
         self.order_to_urdf = np.array([order.index(n) for n in self.joint_names])
@@ -186,11 +197,18 @@ class ArmSimNode(Node):
         self.pub_js.publish(m.joint_state(self.joint_names, stamp, s.position, s.velocity, s.effort))
         self.pub_wrench.publish(m.wrench_stamped(s.wrench, frame, stamp))
         self.pub_clock.publish(Clock(clock=stamp))
-        if self.params["publish_ground_truth"]:
+        if not self.params["publish_ground_truth"]:
+            return
+        # A ground-truth topic nobody reads is not built (with a volatile QoS a reader that joins
+        # later would not get past samples anyway).
+        if self.pub_true_js.get_subscription_count():
             self.pub_true_js.publish(m.joint_state(self.joint_names, stamp, s.true_position,
                                                    s.true_velocity, s.transmitted))
+        if self.pub_true_acc.get_subscription_count():
             self.pub_true_acc.publish(m.multiarray(s.true_acceleration))
+        if self.pub_true_wrench.get_subscription_count():
             self.pub_true_wrench.publish(m.wrench_stamped(s.true_wrench, frame, stamp))
+        if self.pub_contact.get_subscription_count():
             self.pub_contact.publish(m.wrench_stamped(np.concatenate([s.contact_force, np.zeros(3)]),
                                                       frame, stamp))
 
