@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from arm_description.model import ArmModel
+from arm_sim.actuator_gate import SAFE_EFFORTS
 from arm_sim.environment import Surface
 from arm_sim.friction import MODELS, make_friction
 from arm_sim.hydraulics import ServoValve
@@ -32,6 +33,17 @@ def base_params() -> list[Param]:
               "(otherwise wait for the ~/start service)", read_only=True),
         Param("autostart_subscribers", 1, "lockstep autostart: matched joint_states readers to wait for "
               "(e.g. estimator + controller + a recorder)", 1, 100, read_only=True),
+        Param("command_timeout", 0.1, "free/realtime: no valid effort_command for this long (the arm's "
+              "clock) after the first one -> the safe effort, latched until ~/rearm; 0 = no watchdog. Lockstep "
+              "waits for each command and has none. 0.1 s is 12 PUMA / 14 Titan periods: one late command never "
+              "trips it", 0.0, 10.0, unit="s", read_only=True),
+        Param("safe_effort", "brake", "what the actuators do when stopped, refusing or waiting: brake = no "
+              "actuator effort with each joint's holding brake on (brake_torque; the arm stays where it is, as "
+              "a real arm's brakes on power loss); zero = no effort and no brake (a loaded arm falls under "
+              "gravity: only for a gravity-balanced arm)", choices=SAFE_EFFORTS, read_only=True),
+        Param("refuse_multiple_publishers", True, "refuse every effort_command while more than one publisher "
+              "is on the topic (safe effort on; in lockstep the simulation waits), until one is left; "
+              "false: report it at ERROR and apply the commands", read_only=True),
         Param("publish_ground_truth", True, "publish sim/ topics (true state, transmitted torque, contact)"),
         Param("sensor.frame", "base_ft_sensor", "frame_id of base_wrench", read_only=True),
         Param("sensor.noise_sigma", [0.0] * 6, "white-noise standard deviation per axis (Fx..Mz)",
@@ -64,6 +76,9 @@ def robot_params(model: ArmModel) -> list[Param]:
               check=lambda v: None if sorted(v) == sorted(names) else f"joint_order must be a permutation of {names}"),
         Param("effort_limits", [j.effort for j in model.joints], "actuator saturation per joint",
               0.0, 1e5, length=n, unit="N·m"),
+        Param("brake_torque", [j.effort for j in model.joints], "holding torque of each joint's brake "
+              "(safe_effort brake); default the joint's effort limit, so the brake holds whatever the motor "
+              "could", 0.0, 1e6, length=n, unit="N·m", read_only=True),
         Param("initial_positions", [0.0] * n, "configuration at start and after ~/reset", -100.0, 100.0,
               length=n, unit="rad"),
         Param("encoder_resolution", [0.0] * n, "encoder quantum per joint, 0 = exact", 0.0, 1.0,

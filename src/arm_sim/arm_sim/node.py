@@ -8,12 +8,22 @@ Subscribes ``effort_command`` (std_msgs/Float64MultiArray in ``joint_order``, th
 JointGroupEffortController convention), saturated at each joint's effort limit.
 
 A malformed command (wrong length, NaN or Inf) is rejected with a logged reason and the last valid
-command is held; in lockstep it still advances the simulation, so the graph never deadlocks.
+command is held; in lockstep it still answers its sample, so the graph never deadlocks.
 
-Modes: ``lockstep`` advances one control period per received command (deterministic for a seed);
-``free`` runs as fast as possible with the latest command; ``realtime`` at wall-clock rate.
+Modes: ``lockstep`` advances one control period per published sample, on the first command that
+arrives after it (deterministic for a seed); ``free`` runs as fast as possible with the latest
+command; ``realtime`` at wall-clock rate.
+
+Actuator safety (:mod:`arm_sim.actuator_gate`): a command watchdog (free, realtime), the detection of
+more than one publisher on ``effort_command`` (ERROR; commands refused until one is left, in
+lockstep the simulation waits meanwhile), an emergency stop latched until re-armed. The safe effort
+(``safe_effort``) is applied at once, past ``command_delay``. The state is on ``safety_state``
+(diagnostic_msgs/DiagnosticStatus, transient local: level, name = node, message = reason, values
+state, since, publishers) and in ``diagnostics``.
+
 Services: ``~/start`` (Trigger, lockstep without autostart), ``~/reset`` (Trigger: back to
-``initial_positions`` at rest, time 0), ``~/attach_payload`` (SetBool), ``~/enable_surface`` (SetBool).
+``initial_positions`` at rest, time 0), ``~/attach_payload`` (SetBool), ``~/enable_surface`` (SetBool),
+``~/emergency_stop`` (Trigger), ``~/rearm`` (Trigger).
 """
 from __future__ import annotations
 
@@ -22,7 +32,9 @@ import sys
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import WrenchStamped
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -30,6 +42,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from arm_description import urdf_path
 from arm_description.model import ArmModel
+from arm_sim.actuator_gate import BRAKE_SOLVER_ITERATIONS, REFUSING, CommandGate, braked
 from arm_sim.config import base_params, robot_params, sim_config
 from arm_sim.simulator import ArmSimulator, Sample, validate_command
 from basesense_ros import messages as m
@@ -51,10 +64,19 @@ class ArmSimNode(Node):
         self.joint_names = self.model.joint_names
         self._set_order(self.params["joint_order"])
         self.sim = ArmSimulator(sim_config(self.params.values, self.model, self.urdf))
-        self.command = np.zeros(len(self.joint_names))
+        self._friction = self.sim.config.friction  # without the brakes
+        self._zero = np.zeros(len(self.joint_names))
+        self.command = self._zero
         self.rejected = 0
+        self.refused = 0  # valid commands not applied: stopped or refusing
+        self.extra = 0  # lockstep: commands for a sample already answered
         self._last_rejection = ""
         self.started = False
+        lockstep = self.params["mode"] == "lockstep"
+        self.gate = CommandGate(None if lockstep else self.params["command_timeout"],
+                                self.params["refuse_multiple_publishers"], self.sim.sample.time)
+        self._awaiting = False  # lockstep: a published sample waits for its command
+        self._refused_answer = False  # lockstep: a command for it came while refusing
         qos = loop_qos()
         self.pub_js = self.create_publisher(JointState, "joint_states", qos)
         self.pub_wrench = self.create_publisher(WrenchStamped, "base_wrench", qos)
@@ -64,17 +86,24 @@ class ArmSimNode(Node):
         self.pub_true_acc = self.create_publisher(Float64MultiArray, "sim/joint_accelerations", qos)
         self.pub_true_wrench = self.create_publisher(WrenchStamped, "sim/base_wrench", qos)
         self.pub_contact = self.create_publisher(WrenchStamped, "sim/contact_force", qos)
-        self.create_subscription(Float64MultiArray, "effort_command", self._on_command, qos)
+        self.pub_safety = self.create_publisher(DiagnosticStatus, "safety_state", QoSProfile(
+            depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self.sub_command = self.create_subscription(
+            Float64MultiArray, "effort_command", self._on_command, qos,
+            event_callbacks=SubscriptionEventCallbacks(matched=self._on_matched))
         self.create_service(Trigger, "~/start", self._srv_start)
         self.create_service(Trigger, "~/reset", self._srv_reset)
         self.create_service(SetBool, "~/attach_payload", self._srv_payload)
         self.create_service(SetBool, "~/enable_surface", self._srv_surface)
+        self.create_service(Trigger, "~/emergency_stop", self._srv_emergency_stop)
+        self.create_service(Trigger, "~/rearm", self._srv_rearm)
         self.create_timer(1.0, self._publish_diagnostics)
         mode = self.params["mode"]
         if mode == "lockstep" and self.params["autostart"]:
             self._autostart = self.create_timer(0.05, self._try_autostart)
         elif mode == "realtime":
             self.create_timer(self.sim.config.control_period, self._advance_once)
+        self._safety_changed()
         self.get_logger().info(
             f"arm_sim: {self.params['robot']} ({len(self.joint_names)} joints {self.joint_names}), "
             f"mode {mode}, control period {self.sim.config.control_period * 1e3:.1f} ms, "
@@ -90,7 +119,8 @@ class ArmSimNode(Node):
         values = {**self.params.values, **changes}
         config = sim_config(values, self.model, self.urdf)  # raises ValueError with the reason
         sim = self.sim
-        sim.config.friction = config.friction
+        self._friction = config.friction
+        self._apply_brakes()
         sim.config.effort_limit = config.effort_limit
         sim.config.initial_positions = config.initial_positions
         sim.encoder.resolution = config.encoder_resolution
@@ -105,9 +135,9 @@ class ArmSimNode(Node):
 
     # ------------------------------------------------------------ commands
     def _on_command(self, msg: Float64MultiArray) -> None:
+        values = None
         try:
-            values = validate_command(msg.data, len(self.joint_names))
-            self.command = values[self.order_to_urdf]
+            values = validate_command(msg.data, len(self.joint_names))[self.order_to_urdf]
         except ValueError as err:
             self.rejected += 1
             text = f"rejected effort_command: {err}; holding the last valid command"
@@ -116,29 +146,121 @@ class ArmSimNode(Node):
             else:
                 self.get_logger().warn(text, throttle_duration_sec=1.0)
             self._last_rejection = text
-        if self.params["mode"] == "lockstep" and self.started:
+        lockstep = self.params["mode"] == "lockstep" and self.started
+        if lockstep and not self._answers(values is not None):
+            return
+        if values is not None:
+            if self.gate.command(self.sim.sample.time):
+                self.command = values
+            else:
+                self.refused += 1
+            self._safety_changed()
+        if lockstep:
+            self._awaiting = False
             self._advance_once()
+
+    def _answers(self, valid: bool) -> bool:
+        """Lockstep: whether this command answers the sample published last. The simulation advances
+        at most once per sample it published, whatever arrives: the first command after it answers it
+        (a malformed one too, with the last valid command held, so a faulty controller cannot deadlock
+        the loop), except a malformed one while several publishers are on the topic (a stray program's,
+        most likely, and no controller's answer). While commands are refused the simulation waits."""
+        if not self._awaiting:
+            self.extra += 1
+            self.get_logger().warn(f"dropped an effort_command for a sample already answered ({self.extra} "
+                                   "so far): another program publishing on effort_command?",
+                                   throttle_duration_sec=1.0)
+            return False
+        if self.gate.state == REFUSING:
+            self.refused += 1
+            self._refused_answer = True
+            return False
+        return valid or self.gate.count <= 1
 
     def _advance_once(self) -> None:
         self.started = True
-        self._publish(self.sim.advance(self.command))
+        if self.gate.tick(self.sim.sample.time):
+            self._safety_changed()
+        self._publish(self.sim.advance(self._zero if self.gate.safe else self.command))
 
     def run_free(self, executor) -> None:
         """Free-running loop: advance as fast as possible, serving callbacks between periods."""
         self.started = True
         while True:
             executor.spin_once(timeout_sec=0.0)
-            sample = self.sim.advance(self.command)
             if not self.context.ok():
                 return
-            self._publish(sample)
+            self._advance_once()
+
+    # ------------------------------------------------------------ safety
+    def _on_matched(self, info) -> None:
+        """A publisher on effort_command came or went (``info.current_count`` are matched now)."""
+        names = []
+        if info.current_count > 1:
+            topic = self.sub_command.topic_name
+            names = sorted(f"{p.node_namespace.rstrip('/')}/{p.node_name}"
+                           for p in self.get_publishers_info_by_topic(topic))
+        if not self.gate.publishers(info.current_count, names, self.sim.sample.time):
+            return
+        self._safety_changed()
+        if (self.gate.state != REFUSING and self._refused_answer and self._awaiting
+                and self.params["mode"] == "lockstep"):
+            # The sample's command came while refusing: answer it now, with the safe effort, so that
+            # the loop goes on one command per sample.
+            self._awaiting = False
+            self._advance_once()
+
+    def _apply_brakes(self) -> None:
+        on = self.gate.safe and self.params["safe_effort"] == "brake"
+        self.sim.config.friction = braked(self._friction, self.params["brake_torque"]) if on else self._friction
+        if on != getattr(self, "brakes", False):
+            self.sim.set_solver_iterations(BRAKE_SOLVER_ITERATIONS if on else None)
+        self.brakes = on
+
+    def _safety_changed(self) -> None:
+        """After any input of the gate: brakes, power and the safety state follow it."""
+        was_safe = getattr(self, "_was_safe", None)
+        if self.gate.safe and not was_safe:
+            self.sim.clear_pending()
+            self.command = self._zero
+        if self.gate.safe != was_safe:
+            self._apply_brakes()
+        self._was_safe = self.gate.safe
+        status = self.gate.status
+        if status == getattr(self, "_published_status", None):
+            return
+        self._published_status = status
+        log = self.get_logger()
+        (log.error if status.level >= 2 else log.info)(f"safety: {status.state}: {status.reason}")
+        self.pub_safety.publish(self._safety_status())
+        self._publish_diagnostics()
+
+    def _safety_status(self) -> DiagnosticStatus:
+        status = self.gate.status
+        return DiagnosticStatus(
+            level=bytes([status.level]), name=self.get_fully_qualified_name(), message=status.reason,
+            hardware_id=self.params["robot"],
+            values=[KeyValue(key="state", value=status.state), KeyValue(key="since", value=f"{status.since:.6f}"),
+                    KeyValue(key="publishers", value=str(self.gate.count)),
+                    KeyValue(key="safe_effort", value=self.params["safe_effort"] if self.gate.safe else "off")])
+
+    def _srv_emergency_stop(self, request, response):
+        response.message = self.gate.emergency_stop(self.sim.sample.time, "emergency stop (~/emergency_stop)")
+        response.success = True
+        self._safety_changed()
+        return response
+
+    def _srv_rearm(self, request, response):
+        response.success, response.message = self.gate.rearm(self.sim.sample.time)
+        self._safety_changed()
+        return response
 
     # ------------------------------------------------------------ lockstep start
     def _try_autostart(self) -> None:
         """Start once our samples have matched readers and someone publishes commands. Links further
         down the loop (estimator -> controller) are invisible from here: a graph whose first sample
         must cross them calls ~/start once they are matched (basesense experiment does)."""
-        if (self.count_publishers("effort_command") > 0
+        if (self.count_publishers("effort_command") > 0 and self.gate.state != REFUSING
                 and self.pub_js.get_subscription_count() >= self.params["autostart_subscribers"]):
             self._autostart.cancel()
             self._start()
@@ -156,8 +278,9 @@ class ArmSimNode(Node):
         return response
 
     def _srv_reset(self, request, response):
-        self.command = np.zeros(len(self.joint_names))
+        self.command = self._zero
         sample = self.sim.reset(self.sim.config.initial_positions)
+        self.gate.clock_restarted(sample.time)
         response.success = True
         response.message = f"reset to {np.round(self.sim.config.initial_positions, 6).tolist()} rad at t=0"
         if self.started:
@@ -181,6 +304,7 @@ class ArmSimNode(Node):
     def _publish(self, s: Sample) -> None:
         """The sample's joint_states and base_wrench first (the lockstep loop's critical path), then
         /clock and the ground truth."""
+        self._awaiting, self._refused_answer = True, False
         stamp = m.to_time(s.time)
         frame = self.params["sensor.frame"]
         self.pub_js.publish(m.joint_state(self.joint_names, stamp, s.position, s.velocity, s.effort))
@@ -196,12 +320,21 @@ class ArmSimNode(Node):
 
     def _publish_diagnostics(self) -> None:
         status = DiagnosticStatus(name="arm_sim", hardware_id=self.params["robot"])
-        status.level = DiagnosticStatus.WARN if self.rejected else DiagnosticStatus.OK
-        status.message = f"{self.rejected} commands rejected" if self.rejected else "ok"
+        safety = self.gate.status
+        if safety.level >= 2:
+            status.level, status.message = DiagnosticStatus.ERROR, safety.reason
+        elif self.rejected:
+            status.level, status.message = DiagnosticStatus.WARN, f"{self.rejected} commands rejected"
+        else:
+            status.level, status.message = DiagnosticStatus.OK, "ok"
         status.values = [KeyValue(key="mode", value=self.params["mode"]),
                          KeyValue(key="step", value=str(self.sim.step_count)),
                          KeyValue(key="sim_time", value=f"{self.sim.sample.time:.6f}"),
-                         KeyValue(key="started", value=str(self.started))]
+                         KeyValue(key="started", value=str(self.started)),
+                         *self._safety_status().values,
+                         KeyValue(key="rejected_commands", value=str(self.rejected)),
+                         KeyValue(key="refused_commands", value=str(self.refused)),
+                         KeyValue(key="extra_commands", value=str(self.extra))]
         msg = DiagnosticArray(status=[status])
         msg.header.stamp = m.to_time(self.sim.sample.time)
         self.pub_diag.publish(msg)

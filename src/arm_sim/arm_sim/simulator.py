@@ -13,6 +13,7 @@ from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
+import pybullet as pb
 
 from arm_sim.encoder import Encoder
 from arm_sim.environment import Surface
@@ -132,6 +133,15 @@ class ArmSimulator:
     def set_payload(self, mass: float) -> None:
         self.config.payload_mass = mass
         self.world.set_payload(mass)
+
+    def set_solver_iterations(self, iterations: int | None) -> None:
+        """PyBullet's constraint-solver iterations per physics step (None: its default, 50)."""
+        pb.setPhysicsEngineParameter(numSolverIterations=iterations or 50, physicsClientId=self.world.client)
+
+    def clear_pending(self) -> None:
+        """Drop the commands waiting out ``command_delay``: the power to the actuators is cut now, not
+        after the controller's computation delay."""
+        self._queue = deque([np.zeros(self.n)] * self.config.command_delay)
 
     @property
     def sample(self) -> Sample:
