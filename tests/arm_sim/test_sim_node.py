@@ -1,13 +1,15 @@
 """arm_sim as its own process over DDS: topics, rates, stamps, lockstep determinism, bad commands,
-parameter validation. Each test uses its own ROS_DOMAIN_ID and ends every process by pid."""
+parameter validation, actuator safety (stray publisher, refusal, watchdog, emergency stop). Each test uses its own ROS_DOMAIN_ID and ends every process by pid."""
 import math
+import re
 
 import numpy as np
 import pytest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.srv import SetParameters
 from rclpy.parameter import Parameter
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -181,3 +183,201 @@ def test_services_payload_and_reset_in_realtime_mode(tmp_path, domain):
         probe.close()
         sim.stop()
         assert pid_gone(sim.pid)
+
+
+# ------------------------------------------------------------------ actuator safety
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class Rig:
+    """arm_sim and a probe that answers each joint_states sample with ``command(sample)`` (None: no
+    answer), and reads safety_state, diagnostics and the ground truth."""
+
+    def __init__(self, tmp_path, domain, *params, command=None):
+        self.sim = _start(tmp_path, domain, *params)
+        self.probe = Probe(domain)
+        self.command = command
+        self.js, self.truth, self.safety, self.diag = [], [], [], []
+        n = self.probe.node
+        self.pub = n.create_publisher(Float64MultiArray, "effort_command", QOS)
+        n.create_subscription(JointState, "joint_states", self._on_js, QOS)
+        n.create_subscription(JointState, "sim/joint_states", self.truth.append, QOS)
+        n.create_subscription(DiagnosticStatus, "safety_state", self.safety.append, LATCHED)
+        n.create_subscription(DiagnosticArray, "diagnostics", self.diag.append, QOS)
+
+    def _on_js(self, msg):
+        self.js.append(msg)
+        value = self.command(msg) if self.command is not None else None
+        if value is not None:
+            self.pub.publish(Float64MultiArray(data=list(value)))
+
+    def until(self, predicate, timeout=30.0):
+        assert self.probe.spin_until(predicate, timeout), self.sim.output()[-3000:]
+
+    def state(self):
+        """The last safety state: (state, level, reason, values)."""
+        if not self.safety:
+            return None
+        s = self.safety[-1]
+        return s.values[0].value, s.level[0], s.message, {kv.key: kv.value for kv in s.values}
+
+    def call(self, name, srv_type=None):
+        from std_srvs.srv import Trigger
+
+        client = self.probe.node.create_client(srv_type or Trigger, name)
+        assert client.wait_for_service(timeout_sec=20), self.sim.output()
+        future = client.call_async((srv_type or Trigger).Request())
+        self.until(future.done, 20)
+        return future.result()
+
+    def close(self):
+        self.probe.close()
+        self.sim.stop()
+        assert pid_gone(self.sim.pid)
+
+
+def _efforts(js):
+    return [(_stamp(m), m.effort[0]) for m in js]
+
+
+def _stray_lockstep_run(tmp_path, domain, stray: bool, n=150):
+    """Lockstep, refusal off, a driver answering each sample with its own distinct command; with
+    ``stray`` a second publisher sends three 2-element commands per sample, each before the driver's
+    answer. The sim is started once it counts the publishers."""
+    rig = Rig(tmp_path, domain, "autostart:=false", "refuse_multiple_publishers:=false",
+              command=lambda m: [5.0 + 0.01 * (_stamp(m) // 8_000_000), 0.0, 0.0, 0.0, 0.0])
+    try:
+        if stray:
+            stray_pub = rig.probe.node.create_publisher(Float64MultiArray, "effort_command", QOS)
+            driver = rig.command
+
+            def both(msg):
+                for _ in range(3):
+                    stray_pub.publish(Float64MultiArray(data=[1.0, 2.0]))
+                return driver(msg) if len(rig.js) <= n else None
+
+            rig.command = both
+        else:
+            driver = rig.command
+            rig.command = lambda m: driver(m) if len(rig.js) <= n else None
+        publishers = "2" if stray else "1"
+        rig.until(lambda: rig.state() is not None and rig.state()[3]["publishers"] == publishers)
+        assert rig.call("/arm_sim/start").success
+        rig.until(lambda: len(rig.js) > n)
+        rig.probe.spin_until(lambda: False, 0.5)  # anything more the sim would publish
+        return rig.js[:], rig.state(), rig.sim.output()
+    finally:
+        rig.close()
+
+
+def test_lockstep_a_stray_publisher_neither_advances_nor_perturbs_the_simulation(tmp_path, domain):
+    """The issue's stray: 2-element commands on effort_command beside the controller. Each is rejected
+    and none advances the lockstep simulation (every one did before): the run is bit-identical to the
+    run without the stray, one sample per driver command, and the second publisher is an ERROR."""
+    (tmp_path / "clean").mkdir()
+    (tmp_path / "stray").mkdir()
+    clean, clean_state, _ = _stray_lockstep_run(tmp_path / "clean", domain, stray=False)
+    dirty, state, log = _stray_lockstep_run(tmp_path / "stray", domain, stray=True)
+    key = lambda js: [(_stamp(m), list(m.position), list(m.velocity), list(m.effort)) for m in js]  # noqa: E731
+    assert len(dirty) == len(clean) == 151, "sample 0 and one sample per driver command (150)"
+    assert key(dirty) == key(clean)
+    assert clean_state[1] == 0 and clean_state[0] == "running"
+    assert state[0] == "running" and state[1] == 2 and state[2].startswith("2 publishers on effort_command")
+    assert "rejected effort_command: effort_command has 2 values, expected 5" in log
+
+
+def test_lockstep_refuses_while_two_publish_and_resumes_one_command_per_sample(tmp_path, domain):
+    """Refusal (the default): a second publisher sending valid commands freezes the lockstep
+    simulation with the safe effort (ERROR, reason on safety_state and diagnostics); once it is gone
+    the loop resumes, one sample per command, and the stray's command was never applied."""
+    rig = Rig(tmp_path, domain, command=lambda m: [10.0, 0.0, 0.0, 0.0, 0.0])
+    try:
+        rig.until(lambda: len(rig.js) > 50)
+        stray = rig.probe.node.create_publisher(Float64MultiArray, "effort_command", QOS)
+        # The refusal starts when DDS reports the match; a message that overtook that report would be
+        # taken (its arrival is not ordered with the event's), so the stray starts once it is refused.
+        rig.until(lambda: rig.state()[0] == "refusing")
+        timer = rig.probe.node.create_timer(0.02, lambda: stray.publish(Float64MultiArray(data=[-60.0, 0, 0, 0, 0])))
+        state, level, reason, values = rig.state()
+        assert level == 2 and reason.startswith("2 publishers on effort_command (/probe, /probe)")
+        frozen = len(rig.js)
+        rig.until(lambda: any(d.status[0].level == b"\x02" and d.status[0].message == reason for d in rig.diag))
+        rig.probe.spin_until(lambda: False, 0.5)
+        assert len(rig.js) <= frozen + 1, "the simulation waits while commands are refused"
+        rig.probe.node.destroy_timer(timer)
+        rig.probe.node.destroy_publisher(stray)
+        rig.until(lambda: rig.state()[0] == "running" and len(rig.js) > frozen + 50)
+        stamps = [_stamp(m) for m in rig.js]
+        assert np.all(np.diff(stamps) == 8_000_000), "no period skipped or repeated"
+        efforts = [m.effort[0] for m in rig.js]
+        assert -60.0 not in efforts, "the stray's command never reached the actuators"
+        assert 0.0 in efforts[frozen - 1:frozen + 2], "the period answered while refusing had the safe effort"
+        assert efforts[-1] == 10.0
+    finally:
+        rig.close()
+
+
+def test_realtime_watchdog_brakes_the_arm_when_commands_stop_latched_until_rearm(tmp_path, domain):
+    """Realtime: 10 N·m on joint 1 for 100 samples, then silence. Within command_timeout the effort is
+    the safe one (0) and the brakes stop the arm; the stop is latched (commands resumed do not clear it)
+    until ~/rearm."""
+    budget = [100]  # commands still to send
+
+    def command(msg):
+        if budget[0] <= 0:
+            return None
+        budget[0] -= 1
+        return [10.0, 0.0, 0.0, 0.0, 0.0]
+
+    rig = Rig(tmp_path, domain, "mode:=realtime", "command_timeout:=0.5", command=command)
+    try:
+        rig.until(lambda: rig.state() is not None and rig.state()[0] == "stopped", 60)
+        state, level, reason, values = rig.state()
+        assert level == 2 and reason.startswith("watchdog: no valid effort_command for")
+        since = float(values["since"])
+        last = float(re.search(r"last at t = ([0-9.]+) s", reason).group(1))
+        assert 0.5 < since - last <= 0.5 + 0.008 + 1e-9
+        rig.until(lambda: rig.truth and _stamp(rig.truth[-1]) * 1e-9 > since + 1.0)
+        after = [m for m in rig.js if _stamp(m) * 1e-9 > since]
+        assert after and all(m.effort[0] == 0.0 for m in after), "safe effort from the period after the trip"
+        before = [m.effort[0] for m in rig.js if last - 0.2 < _stamp(m) * 1e-9 <= last]
+        assert before and set(before) == {10.0}
+        held = [m for m in rig.truth if _stamp(m) * 1e-9 > since + 0.5]
+        assert held and max(np.abs(m.velocity).max() for m in held) < 1e-12, "the brakes hold the arm still"
+        budget[0] = 10**6  # commands again: still stopped
+        n = len(rig.js)
+        rig.until(lambda: len(rig.js) > n + 20)
+        assert rig.state()[0] == "stopped" and rig.js[-1].effort[0] == 0.0
+        reply = rig.call("/arm_sim/rearm")
+        assert reply.success and "watchdog" in reply.message
+        rig.until(lambda: rig.state()[0] == "running" and rig.js[-1].effort[0] == 10.0)
+    finally:
+        rig.close()
+
+
+def test_emergency_stop_latches_the_safe_effort_until_rearm(tmp_path, domain):
+    """Lockstep: ~/emergency_stop applies the safe effort from the next period on (past the command
+    delay), the loop goes on, ERROR on safety_state and diagnostics; ~/rearm lets commands through."""
+    rig = Rig(tmp_path, domain, command=lambda m: [10.0, 0.0, 0.0, 0.0, 0.0])
+    try:
+        rig.until(lambda: len(rig.js) > 30)
+        reply = rig.call("/arm_sim/emergency_stop")
+        assert reply.success and reply.message.startswith("stopped at t =")
+        rig.until(lambda: rig.state()[0] == "stopped")
+        state, level, reason, values = rig.state()
+        assert level == 2 and reason == "emergency stop (~/emergency_stop); latched until ~/rearm"
+        since = float(values["since"])
+        n = len(rig.js)
+        rig.until(lambda: len(rig.js) > n + 30)
+        after = [m.effort[0] for m in rig.js if _stamp(m) * 1e-9 > since + 1e-9]
+        assert len(after) > 30 and set(after) == {0.0}
+        assert rig.js[0].effort[0] == 0.0 and 10.0 in [m.effort[0] for m in rig.js if _stamp(m) * 1e-9 <= since]
+        rig.until(lambda: any(d.status[0].level == b"\x02" and "emergency stop" in d.status[0].message
+                              for d in rig.diag))
+        assert rig.call("/arm_sim/emergency_stop").message.startswith("already stopped")
+        reply = rig.call("/arm_sim/rearm")
+        assert reply.success, reply.message
+        rig.until(lambda: rig.state()[0] == "running" and rig.js[-1].effort[0] == 10.0)
+        assert rig.call("/arm_sim/rearm").message == "nothing to re-arm: state running"
+    finally:
+        rig.close()

@@ -200,8 +200,7 @@ class ArmSimNode(Node):
             topic = self.sub_command.topic_name
             names = sorted(f"{p.node_namespace.rstrip('/')}/{p.node_name}"
                            for p in self.get_publishers_info_by_topic(topic))
-        if not self.gate.publishers(info.current_count, names, self.sim.sample.time):
-            return
+        self.gate.publishers(info.current_count, names, self.sim.sample.time)
         self._safety_changed()
         if (self.gate.state != REFUSING and self._refused_answer and self._awaiting
                 and self.params["mode"] == "lockstep"):
@@ -227,11 +226,16 @@ class ArmSimNode(Node):
             self._apply_brakes()
         self._was_safe = self.gate.safe
         status = self.gate.status
-        if status == getattr(self, "_published_status", None):
+        published = getattr(self, "_published", (None, None))
+        if (status, self.gate.count) == published:
             return
-        self._published_status = status
-        log = self.get_logger()
-        (log.error if status.level >= 2 else log.info)(f"safety: {status.state}: {status.reason}")
+        self._published = (status, self.gate.count)
+        if status != published[0]:
+            text = f"safety: {status.state}: {status.reason}"
+            if status.level >= 2:  # one call site per severity (rclpy's logger requires it)
+                self.get_logger().error(text)
+            else:
+                self.get_logger().info(text)
         self.pub_safety.publish(self._safety_status())
         self._publish_diagnostics()
 
