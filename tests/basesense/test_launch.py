@@ -1,10 +1,14 @@
-"""``basesense launch`` and the LaunchedGraph API, end to end over DDS."""
+"""``basesense launch`` and the LaunchedGraph API, end to end over DDS; the nodes end with the launcher
+even when it is SIGKILLed (also the graph of ``basesense experiment``)."""
 
 from __future__ import annotations
 
 import os
 import re
 import signal
+import threading
+import time
+from pathlib import Path
 
 import pytest
 import yaml
@@ -13,6 +17,7 @@ from basesense.graph import Graph
 from basesense.launch import LaunchedGraph, LaunchError
 from basesense.ros_env import RosSession
 
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def pid_alive(pid: int) -> bool:
@@ -149,3 +154,98 @@ def test_node_not_discoverable_in_time_is_named_and_stopped(tmp_path, ros_env):
     # the sleeper ignores SIGINT: it took SIGTERM
     assert launched.returncodes["sleeper"] == -signal.SIGTERM
     assert "sleeper ignoring SIGINT" in (tmp_path / "run" / "sleeper.log").read_text()
+
+
+# ------------------------------------------------------------------ the launcher killed
+ORPHAN_BOUND = 1.0  # s: no node may be left this long after its launcher was SIGKILLed
+
+
+def _gone_within(pids: dict[str, int], killed_at: float, bound: float) -> dict[str, float]:
+    """Seconds from ``killed_at`` until each pid was gone (polled; a zombie counts as gone), failing
+    for any pid still there ``bound`` s after."""
+    from support.dds import pid_gone
+
+    gone: dict[str, float] = {}
+    while len(gone) < len(pids) and time.monotonic() < killed_at + bound:
+        for name, pid in pids.items():
+            if name not in gone and pid_gone(pid):
+                gone[name] = time.monotonic() - killed_at
+        time.sleep(0.01)
+    left = {name: pid for name, pid in pids.items() if name not in gone and not pid_gone(pid)}
+    for pid in left.values():  # not to leave them behind: the failure is reported below
+        os.kill(pid, signal.SIGKILL)
+    assert not left, f"still running {bound:g} s after the launcher's SIGKILL: {left}"
+    return gone
+
+
+ARM_GRAPH = """
+env: {RCUTILS_COLORIZED_OUTPUT: "0"}
+nodes:
+  - {package: arm_sim, executable: arm_sim, name: arm_sim, params_files: [%(root)s/config/puma550.yaml],
+     parameters: {mode: realtime}}
+  - {package: ft_estimator, executable: ft_estimator, name: ft_estimator,
+     params_files: [%(root)s/config/ft_estimator.yaml]}
+  - {package: joint_controllers, executable: joint_controller, name: joint_controller,
+     params_files: [%(root)s/config/controllers/puma550_table2_1.yaml]}
+  - {package: bs_fixture, executable: talker, name: talker}
+"""
+
+
+@pytest.mark.slow
+def test_sigkill_of_the_launcher_leaves_no_node_after_one_second(tmp_path, ros_env, processes, wait_for):
+    """The issue's case: arm_sim (realtime), ft_estimator and joint_controller under `basesense launch`,
+    plus a plain rclpy node (the fixture talker: only the kernel's PR_SET_PDEATHSIG ends it). After
+    SIGKILL of the launcher every node is gone within 1 s, checked by pid."""
+    graph = tmp_path / "arm.graph.yaml"
+    graph.write_text(ARM_GRAPH % {"root": ROOT})
+    run_dir = tmp_path / "run"
+    launcher = processes.basesense("launch", str(graph), "--run-dir", str(run_dir),
+                                   "--domain-id", str(ros_env.domain_id), name="launch")
+    wait_for(lambda: "all 4 nodes are up" in launcher.log.read_text(), 90, what="graph up")
+    pids = _node_pids(run_dir)
+    assert all(pid_alive(pid) for pid in pids.values())
+    os.kill(launcher.pid, signal.SIGKILL)
+    killed_at = time.monotonic()
+    assert launcher.wait(5) == -signal.SIGKILL
+    gone = _gone_within(pids, killed_at, ORPHAN_BOUND)
+    print("gone after the launcher's SIGKILL (s):", {n: round(t, 3) for n, t in gone.items()})
+
+
+@pytest.mark.slow
+def test_sigkill_of_basesense_experiment_leaves_no_node_after_one_second(tmp_path, processes, wait_for):
+    """The same for the graph of `basesense experiment` (lockstep, started by the experiment process)."""
+    proc = processes.basesense("experiment", "puma-fine-triangle", "--controller", "pd", "--duration", "60",
+                               "--out", str(tmp_path), name="experiment")
+
+    def sim_time():  # the progress line: "[pd] sim   1.23 / 60.00 s"
+        return max(map(float, re.findall(r"\[pd\] sim +([0-9.]+) /", proc.log.read_text())), default=0.0)
+
+    wait_for(lambda: sim_time() > 0.5, 120, what="the loop to run for 0.5 s of sim time")
+    (run,) = list(tmp_path.glob("puma-fine-triangle-*"))
+    pids = _node_pids(run / "logs" / "pd")
+    assert set(pids) == {"arm_sim", "ft_estimator", "joint_controller"}
+    os.kill(proc.pid, signal.SIGKILL)
+    killed_at = time.monotonic()
+    assert proc.wait(5) == -signal.SIGKILL
+    gone = _gone_within(pids, killed_at, ORPHAN_BOUND)
+    print("gone after the experiment's SIGKILL (s):", {n: round(t, 3) for n, t in gone.items()})
+
+
+@pytest.mark.slow
+def test_nodes_started_from_a_short_lived_thread_outlive_it(tmp_path, ros_env):
+    """PR_SET_PDEATHSIG fires when the forking thread exits: the launcher forks from a thread of its own,
+    so a graph started from a worker thread that has ended keeps running."""
+    graph = Graph.load(_graph_file(tmp_path))
+    launched = LaunchedGraph(graph, run_dir=tmp_path / "run", domain_id=ros_env.domain_id)
+    worker = threading.Thread(target=launched.start)
+    worker.start()
+    worker.join(90)
+    try:
+        assert launched.pids and not worker.is_alive()
+        with RosSession("test", launched.domain_id) as session:
+            assert session.wait_for_nodes(["/talker", "/listener"], 20) == []
+            session.spin_for(1.0)
+        launched.check()  # raises if a node died
+    finally:
+        launched.stop()
+    assert launched.returncodes == {"talker": 0, "listener": 0}

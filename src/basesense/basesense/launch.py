@@ -16,6 +16,13 @@ What happens:
 4. On SIGINT/SIGTERM to the launcher, or when any node exits, every node is stopped: SIGINT,
    wait, then SIGTERM, then SIGKILL, each sent by pid. The exit status is non-zero when a node
    failed, and the message names it and its exit code.
+5. The nodes never outlive the launcher, even when it is killed with SIGKILL: each is started with
+   ``PR_SET_PDEATHSIG`` = SIGKILL, so the kernel ends it the moment the launcher dies (every node
+   gone within 1 s: ``tests/basesense/test_launch.py``). SIGKILL, not SIGTERM: a clean
+   stop needs the node's interpreter to run (0.4-0.5 s of DDS and interpreter teardown here, more
+   than 1 s on a loaded machine), and an orphaned node has nothing left to do cleanly (its output
+   went to the dead launcher). What stops the arm when its controller vanishes is the actuator's
+   own command watchdog (arm_sim, or the drives of a real arm), never the controller's last words.
 
 Python API (experiments start graphs programmatically)::
 
@@ -31,8 +38,10 @@ Python API (experiments start graphs programmatically)::
 from __future__ import annotations
 
 import argparse
+import ctypes
 import datetime as _dt
 import os
+import queue
 import signal
 import subprocess
 import sys
@@ -91,6 +100,58 @@ def _restore_default_signals() -> None:  # runs in the child between fork and ex
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
+PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+#: What a node gets from the kernel when the launcher dies (see the module docstring, point 5).
+ORPHAN_SIGNAL = signal.SIGKILL
+_libc = ctypes.CDLL(None, use_errno=True)  # resolved here: the child only calls it
+
+
+def _child_setup(launcher: int, restore_signals: bool) -> None:  # in the child between fork and exec
+    if restore_signals:
+        _restore_default_signals()
+    _libc.prctl(PR_SET_PDEATHSIG, int(ORPHAN_SIGNAL), 0, 0, 0)
+    if os.getppid() != launcher:  # the launcher died before the prctl: no signal would come
+        os._exit(1)
+
+
+class _Spawner:
+    """Forks every node from one thread that lives as long as the launcher process.
+
+    PR_SET_PDEATHSIG fires when the *thread* that forked the child exits, not the process: a node
+    started from a caller's short-lived worker thread would be signalled when that thread ends."""
+
+    def __init__(self):
+        self._lock = threading.Lock()
+        self._jobs: queue.SimpleQueue = queue.SimpleQueue()
+        self._thread: threading.Thread | None = None
+
+    def run(self, start):
+        """``start()`` on the spawner thread; its result (or its exception, raised here)."""
+        with self._lock:
+            if self._thread is None:
+                self._thread = threading.Thread(target=self._serve, name="launch-spawner", daemon=True)
+                self._thread.start()
+        done, box = threading.Event(), {}
+        self._jobs.put((start, box, done))
+        done.wait()
+        if "error" in box:
+            raise box["error"]
+        return box["value"]
+
+    def _serve(self) -> None:
+        while True:
+            start, box, done = self._jobs.get()
+            try:
+                box["value"] = start()
+            except BaseException as err:  # handed to the caller
+                box["error"] = err
+            finally:
+                done.set()
+
+
+_SPAWNER = _Spawner()
+
+
 class NodeProcess:
     """One running node: its :class:`~basesense.graph.NodeSpec`, process and log file."""
 
@@ -106,10 +167,11 @@ class NodeProcess:
         # job), the node would ignore our SIGINT too, so reset them in the child.
         ignored = any(signal.getsignal(s) == signal.SIG_IGN
                       for s in (signal.SIGINT, signal.SIGTERM))
-        self.popen = subprocess.Popen(
+        launcher = os.getpid()
+        self.popen = _SPAWNER.run(lambda: subprocess.Popen(
             command, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT, start_new_session=True,
-            preexec_fn=_restore_default_signals if ignored else None)
+            preexec_fn=lambda: _child_setup(launcher, ignored)))
         self.pid = self.popen.pid
         self._pump = threading.Thread(target=self._pump_output, name=f"log-{self.name}",
                                       daemon=True)
