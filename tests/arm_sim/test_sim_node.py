@@ -186,7 +186,13 @@ def test_services_payload_and_reset_in_realtime_mode(tmp_path, domain):
 
 
 # ------------------------------------------------------------------ actuator safety
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# the writer keeps the last state for late readers; this reader keeps every change it got
+LATCHED = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def _ns(seconds) -> int:
+    """A time in s (float or the text of a diagnostic value) as whole ns, to compare with stamps."""
+    return round(float(seconds) * 1e9)
 
 
 class Rig:
@@ -286,10 +292,11 @@ def test_lockstep_a_stray_publisher_neither_advances_nor_perturbs_the_simulation
     assert "rejected effort_command: effort_command has 2 values, expected 5" in log
 
 
-def test_lockstep_refuses_while_two_publish_and_resumes_one_command_per_sample(tmp_path, domain):
-    """Refusal (the default): a second publisher sending valid commands freezes the lockstep
-    simulation with the safe effort (ERROR, reason on safety_state and diagnostics); once it is gone
-    the loop resumes, one sample per command, and the stray's command was never applied."""
+def test_lockstep_refuses_while_two_publish_with_the_safe_effort_then_runs_again(tmp_path, domain):
+    """Refusal (the default): while a second publisher sends valid commands, every command is refused
+    and each sample is answered with the safe effort (time goes on: one sample per command, none
+    skipped); ERROR with the reason on safety_state and diagnostics. Once it is gone the driver's
+    commands are applied again; the stray's never was."""
     rig = Rig(tmp_path, domain, command=lambda m: [10.0, 0.0, 0.0, 0.0, 0.0])
     try:
         rig.until(lambda: len(rig.js) > 50)
@@ -300,19 +307,21 @@ def test_lockstep_refuses_while_two_publish_and_resumes_one_command_per_sample(t
         timer = rig.probe.node.create_timer(0.02, lambda: stray.publish(Float64MultiArray(data=[-60.0, 0, 0, 0, 0])))
         state, level, reason, values = rig.state()
         assert level == 2 and reason.startswith("2 publishers on effort_command (/probe, /probe)")
-        frozen = len(rig.js)
-        rig.until(lambda: any(d.status[0].level == b"\x02" and d.status[0].message == reason for d in rig.diag))
-        rig.probe.spin_until(lambda: False, 0.5)
-        assert len(rig.js) <= frozen + 1, "the simulation waits while commands are refused"
+        refused_from = _ns(values["since"])
+        n = len(rig.js)
+        rig.until(lambda: len(rig.js) > n + 100
+                  and any(d.status[0].level == b"\x02" and d.status[0].message == reason for d in rig.diag))
         rig.probe.node.destroy_timer(timer)
         rig.probe.node.destroy_publisher(stray)
-        rig.until(lambda: rig.state()[0] == "running" and len(rig.js) > frozen + 50)
+        rig.until(lambda: rig.state()[0] == "running" and rig.js[-1].effort[0] == 10.0)
+        refused_until = next(_ns(s.values[1].value) for s in rig.safety if s.values[0].value == "waiting"
+                             and _ns(s.values[1].value) > refused_from)
         stamps = [_stamp(m) for m in rig.js]
         assert np.all(np.diff(stamps) == 8_000_000), "no period skipped or repeated"
-        efforts = [m.effort[0] for m in rig.js]
-        assert -60.0 not in efforts, "the stray's command never reached the actuators"
-        assert 0.0 in efforts[frozen - 1:frozen + 2], "the period answered while refusing had the safe effort"
-        assert efforts[-1] == 10.0
+        during = [m.effort[0] for m in rig.js if refused_from < _stamp(m) <= refused_until]
+        assert len(during) > 100 and set(during) == {0.0}, "the safe effort while refusing"
+        assert -60.0 not in [m.effort[0] for m in rig.js], "the stray's command never reached the actuators"
+        assert 10.0 in [m.effort[0] for m in rig.js if _stamp(m) <= refused_from]
     finally:
         rig.close()
 
@@ -334,15 +343,15 @@ def test_realtime_watchdog_brakes_the_arm_when_commands_stop_latched_until_rearm
         rig.until(lambda: rig.state() is not None and rig.state()[0] == "stopped", 60)
         state, level, reason, values = rig.state()
         assert level == 2 and reason.startswith("watchdog: no valid effort_command for")
-        since = float(values["since"])
-        last = float(re.search(r"last at t = ([0-9.]+) s", reason).group(1))
-        assert 0.5 < since - last <= 0.5 + 0.008 + 1e-9
-        rig.until(lambda: rig.truth and _stamp(rig.truth[-1]) * 1e-9 > since + 1.0)
-        after = [m for m in rig.js if _stamp(m) * 1e-9 > since]
+        since = _ns(values["since"])
+        last = _ns(re.search(r"last at t = ([0-9.]+) s", reason).group(1))
+        assert 500_000_000 < since - last <= 508_000_000, "tripped in the first period past command_timeout"
+        rig.until(lambda: rig.truth and _stamp(rig.truth[-1]) > since + 1_000_000_000)
+        after = [m for m in rig.js if _stamp(m) > since]
         assert after and all(m.effort[0] == 0.0 for m in after), "safe effort from the period after the trip"
-        before = [m.effort[0] for m in rig.js if last - 0.2 < _stamp(m) * 1e-9 <= last]
+        before = [m.effort[0] for m in rig.js if last - 200_000_000 < _stamp(m) <= last]
         assert before and set(before) == {10.0}
-        held = [m for m in rig.truth if _stamp(m) * 1e-9 > since + 0.5]
+        held = [m for m in rig.truth if _stamp(m) > since + 500_000_000]
         assert held and max(np.abs(m.velocity).max() for m in held) < 1e-12, "the brakes hold the arm still"
         budget[0] = 10**6  # commands again: still stopped
         n = len(rig.js)
@@ -366,12 +375,12 @@ def test_emergency_stop_latches_the_safe_effort_until_rearm(tmp_path, domain):
         rig.until(lambda: rig.state()[0] == "stopped")
         state, level, reason, values = rig.state()
         assert level == 2 and reason == "emergency stop (~/emergency_stop); latched until ~/rearm"
-        since = float(values["since"])
+        since = _ns(values["since"])
         n = len(rig.js)
         rig.until(lambda: len(rig.js) > n + 30)
-        after = [m.effort[0] for m in rig.js if _stamp(m) * 1e-9 > since + 1e-9]
+        after = [m.effort[0] for m in rig.js if _stamp(m) > since]
         assert len(after) > 30 and set(after) == {0.0}
-        assert rig.js[0].effort[0] == 0.0 and 10.0 in [m.effort[0] for m in rig.js if _stamp(m) * 1e-9 <= since]
+        assert 10.0 in [m.effort[0] for m in rig.js if _stamp(m) <= since]
         rig.until(lambda: any(d.status[0].level == b"\x02" and "emergency stop" in d.status[0].message
                               for d in rig.diag))
         assert rig.call("/arm_sim/emergency_stop").message.startswith("already stopped")

@@ -42,8 +42,8 @@ def base_params() -> list[Param]:
               "a real arm's brakes on power loss); zero = no effort and no brake (a loaded arm falls under "
               "gravity: only for a gravity-balanced arm)", choices=SAFE_EFFORTS, read_only=True),
         Param("refuse_multiple_publishers", True, "refuse every effort_command while more than one publisher "
-              "is on the topic (safe effort on; in lockstep the simulation waits), until one is left; "
-              "false: report it at ERROR and apply the commands", read_only=True),
+              "is on the topic (safe effort on), until one is left; false: report it at ERROR and apply "
+              "the commands", read_only=True),
         Param("publish_ground_truth", True, "publish sim/ topics (true state, transmitted torque, contact)"),
         Param("sensor.frame", "base_ft_sensor", "frame_id of base_wrench", read_only=True),
         Param("sensor.noise_sigma", [0.0] * 6, "white-noise standard deviation per axis (Fx..Mz)",

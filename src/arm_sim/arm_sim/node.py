@@ -15,8 +15,8 @@ arrives after it (deterministic for a seed); ``free`` runs as fast as possible w
 command; ``realtime`` at wall-clock rate.
 
 Actuator safety (:mod:`arm_sim.actuator_gate`): a command watchdog (free, realtime), the detection of
-more than one publisher on ``effort_command`` (ERROR; commands refused until one is left, in
-lockstep the simulation waits meanwhile), an emergency stop latched until re-armed. The safe effort
+more than one publisher on ``effort_command`` (ERROR; commands refused until one is left), an
+emergency stop latched until re-armed. The safe effort
 (``safe_effort``) is applied at once, past ``command_delay``. The state is on ``safety_state``
 (diagnostic_msgs/DiagnosticStatus, transient local: level, name = node, message = reason, values
 state, since, publishers) and in ``diagnostics``.
@@ -76,7 +76,6 @@ class ArmSimNode(Node):
         self.gate = CommandGate(None if lockstep else self.params["command_timeout"],
                                 self.params["refuse_multiple_publishers"], self.sim.sample.time)
         self._awaiting = False  # lockstep: a published sample waits for its command
-        self._refused_answer = False  # lockstep: a command for it came while refusing
         qos = loop_qos()
         self.pub_js = self.create_publisher(JointState, "joint_states", qos)
         self.pub_wrench = self.create_publisher(WrenchStamped, "base_wrench", qos)
@@ -163,17 +162,14 @@ class ArmSimNode(Node):
         """Lockstep: whether this command answers the sample published last. The simulation advances
         at most once per sample it published, whatever arrives: the first command after it answers it
         (a malformed one too, with the last valid command held, so a faulty controller cannot deadlock
-        the loop), except a malformed one while several publishers are on the topic (a stray program's,
-        most likely, and no controller's answer). While commands are refused the simulation waits."""
+        the loop; a refused one with the safe effort, so that time, and a scenario paced by it, goes
+        on), except a malformed one while several publishers are on the topic (a stray program's,
+        most likely, and no controller's answer)."""
         if not self._awaiting:
             self.extra += 1
             self.get_logger().warn(f"dropped an effort_command for a sample already answered ({self.extra} "
                                    "so far): another program publishing on effort_command?",
                                    throttle_duration_sec=1.0)
-            return False
-        if self.gate.state == REFUSING:
-            self.refused += 1
-            self._refused_answer = True
             return False
         return valid or self.gate.count <= 1
 
@@ -202,12 +198,6 @@ class ArmSimNode(Node):
                            for p in self.get_publishers_info_by_topic(topic))
         self.gate.publishers(info.current_count, names, self.sim.sample.time)
         self._safety_changed()
-        if (self.gate.state != REFUSING and self._refused_answer and self._awaiting
-                and self.params["mode"] == "lockstep"):
-            # The sample's command came while refusing: answer it now, with the safe effort, so that
-            # the loop goes on one command per sample.
-            self._awaiting = False
-            self._advance_once()
 
     def _apply_brakes(self) -> None:
         on = self.gate.safe and self.params["safe_effort"] == "brake"
@@ -308,7 +298,7 @@ class ArmSimNode(Node):
     def _publish(self, s: Sample) -> None:
         """The sample's joint_states and base_wrench first (the lockstep loop's critical path), then
         /clock and the ground truth."""
-        self._awaiting, self._refused_answer = True, False
+        self._awaiting = True
         stamp = m.to_time(s.time)
         frame = self.params["sensor.frame"]
         self.pub_js.publish(m.joint_state(self.joint_names, stamp, s.position, s.velocity, s.effort))
