@@ -16,10 +16,10 @@ command; ``realtime`` at wall-clock rate.
 
 Actuator safety (:mod:`arm_sim.actuator_gate`): a command watchdog (free, realtime), the detection of
 more than one publisher on ``effort_command`` (ERROR; commands refused until one is left), an
-emergency stop latched until re-armed. The safe effort
-(``safe_effort``) is applied at once, past ``command_delay``. The state is on ``safety_state``
-(diagnostic_msgs/DiagnosticStatus, transient local: level, name = node, message = reason, values
-state, since, publishers) and in ``diagnostics``.
+emergency stop latched until re-armed. The safe effort (``safe_effort``) is applied at once, past
+``command_delay``. The state is on ``safety_state`` (diagnostic_msgs/DiagnosticStatus, transient
+local: level, name = node, message = reason, values state, since, publishers, safe_effort) and in
+``diagnostics``.
 
 Services: ``~/start`` (Trigger, lockstep without autostart), ``~/reset`` (Trigger: back to
 ``initial_positions`` at rest, time 0), ``~/attach_payload`` (SetBool), ``~/enable_surface`` (SetBool),
@@ -76,6 +76,9 @@ class ArmSimNode(Node):
         self.gate = CommandGate(None if lockstep else self.params["command_timeout"],
                                 self.params["refuse_multiple_publishers"], self.sim.sample.time)
         self._awaiting = False  # lockstep: a published sample waits for its command
+        self.brakes = False
+        self._was_safe: bool | None = None  # what the actuators were last set to
+        self._published = (None, None)  # the safety status and publisher count last published
         qos = loop_qos()
         self.pub_js = self.create_publisher(JointState, "joint_states", qos)
         self.pub_wrench = self.create_publisher(WrenchStamped, "base_wrench", qos)
@@ -202,13 +205,13 @@ class ArmSimNode(Node):
     def _apply_brakes(self) -> None:
         on = self.gate.safe and self.params["safe_effort"] == "brake"
         self.sim.config.friction = braked(self._friction, self.params["brake_torque"]) if on else self._friction
-        if on != getattr(self, "brakes", False):
+        if on != self.brakes:
             self.sim.set_solver_iterations(BRAKE_SOLVER_ITERATIONS if on else None)
         self.brakes = on
 
     def _safety_changed(self) -> None:
         """After any input of the gate: brakes, power and the safety state follow it."""
-        was_safe = getattr(self, "_was_safe", None)
+        was_safe = self._was_safe
         if self.gate.safe and not was_safe:
             self.sim.clear_pending()
             self.command = self._zero
@@ -216,7 +219,7 @@ class ArmSimNode(Node):
             self._apply_brakes()
         self._was_safe = self.gate.safe
         status = self.gate.status
-        published = getattr(self, "_published", (None, None))
+        published = self._published
         if (status, self.gate.count) == published:
             return
         self._published = (status, self.gate.count)
