@@ -160,11 +160,14 @@ def test_node_not_discoverable_in_time_is_named_and_stopped(tmp_path, ros_env):
 ORPHAN_BOUND = 1.0  # s: no node may be left this long after its launcher was SIGKILLed
 
 
-def _gone_within(pids: dict[str, int], killed_at: float, bound: float) -> dict[str, float]:
-    """Seconds from ``killed_at`` until each pid was gone (polled; a zombie counts as gone), failing
-    for any pid still there ``bound`` s after."""
+def _sigkill_leaves_no_node(launcher, pids: dict[str, int], bound: float = ORPHAN_BOUND) -> dict[str, float]:
+    """SIGKILL ``launcher`` (a Popen), then poll ``pids`` (a zombie counts as gone) and fail for any
+    still there ``bound`` s after the kill; the seconds until each was gone."""
     from support.dds import pid_gone
 
+    os.kill(launcher.pid, signal.SIGKILL)
+    killed_at = time.monotonic()
+    assert launcher.wait(5) == -signal.SIGKILL
     gone: dict[str, float] = {}
     while len(gone) < len(pids) and time.monotonic() < killed_at + bound:
         for name, pid in pids.items():
@@ -175,6 +178,7 @@ def _gone_within(pids: dict[str, int], killed_at: float, bound: float) -> dict[s
     for pid in left.values():  # not to leave them behind: the failure is reported below
         os.kill(pid, signal.SIGKILL)
     assert not left, f"still running {bound:g} s after the launcher's SIGKILL: {left}"
+    print("gone after the launcher's SIGKILL (s):", {n: round(t, 3) for n, t in gone.items()})
     return gone
 
 
@@ -204,11 +208,7 @@ def test_sigkill_of_the_launcher_leaves_no_node_after_one_second(tmp_path, ros_e
     wait_for(lambda: "all 4 nodes are up" in launcher.log.read_text(), 90, what="graph up")
     pids = _node_pids(run_dir)
     assert all(pid_alive(pid) for pid in pids.values())
-    os.kill(launcher.pid, signal.SIGKILL)
-    killed_at = time.monotonic()
-    assert launcher.wait(5) == -signal.SIGKILL
-    gone = _gone_within(pids, killed_at, ORPHAN_BOUND)
-    print("gone after the launcher's SIGKILL (s):", {n: round(t, 3) for n, t in gone.items()})
+    _sigkill_leaves_no_node(launcher, pids)
 
 
 @pytest.mark.slow
@@ -224,11 +224,7 @@ def test_sigkill_of_basesense_experiment_leaves_no_node_after_one_second(tmp_pat
     (run,) = list(tmp_path.glob("puma-fine-triangle-*"))
     pids = _node_pids(run / "logs" / "pd")
     assert set(pids) == {"arm_sim", "ft_estimator", "joint_controller"}
-    os.kill(proc.pid, signal.SIGKILL)
-    killed_at = time.monotonic()
-    assert proc.wait(5) == -signal.SIGKILL
-    gone = _gone_within(pids, killed_at, ORPHAN_BOUND)
-    print("gone after the experiment's SIGKILL (s):", {n: round(t, 3) for n, t in gone.items()})
+    _sigkill_leaves_no_node(proc, pids)
 
 
 @pytest.mark.slow
