@@ -66,7 +66,7 @@ class Braked:
 
 
 #: PyBullet solver iterations while the brakes are on. Its default 50 lets a braked Titan II creep by
-#: 7 mrad in 2 s (a brake's large torque bound converges slowly in the sequential-impulse solver) and
+#: 7 mrad in 1.75 s (a brake's large torque bound converges slowly in the sequential-impulse solver) and
 #: a braked PUMA by 0.4 mrad/s once a payload is attached; 500 hold both to 1e-8 rad, at twice the
 #: cost of a period (Titan 2.6 -> 5.2 ms), paid only while the arm is stopped.
 BRAKE_SOLVER_ITERATIONS = 500
