@@ -6,6 +6,7 @@
   <description>URDFs of the arms on their base F/T sensor and the one Pinocchio model of an arm</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>basesense_io</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <!-- from PyPI, no rosdep key: pin (requirements.txt pins them) -->
   <exec_depend>ament_index_python</exec_depend>

@@ -6,6 +6,7 @@
   <description>The basesense command: run, launch, param, topic, record, bag, estimate, identify, calibrate, experiment, report</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>basesense_io</exec_depend>
   <exec_depend>arm_description</exec_depend>
   <exec_depend>basesense_ros</exec_depend>
   <exec_depend>ft_estimator</exec_depend>

@@ -6,6 +6,7 @@
   <description>Joint torques from a six-axis F/T sensor under the arm's base (Iagnemma 1997, ch. 2.2)</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>basesense_io</exec_depend>
   <exec_depend>arm_description</exec_depend>
   <exec_depend>basesense_ros</exec_depend>
   <exec_depend>rclpy</exec_depend>

@@ -6,6 +6,7 @@
   <description>Mass and inertial parameter identification from the base sensor (ch. 4) and F/T sensor calibration (App. B)</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>basesense_io</exec_depend>
   <exec_depend>arm_description</exec_depend>
   <exec_depend>basesense_ros</exec_depend>
   <exec_depend>rclpy</exec_depend>

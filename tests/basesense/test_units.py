@@ -258,10 +258,10 @@ def test_record_needs_topics_or_all(tmp_path, capsys):
 
 def test_bag_info_errors(tmp_path, capsys):
     assert cli.main(["bag", "info", str(tmp_path / "missing")]) == 1
-    assert "does not exist" in capsys.readouterr().err
+    assert "missing: no such bag" in capsys.readouterr().err
     (tmp_path / "empty").mkdir()
     assert cli.main(["bag", "info", str(tmp_path / "empty")]) == 1
-    assert "has no metadata.yaml" in capsys.readouterr().err
+    assert "empty: metadata.yaml: missing: not a rosbag2 bag folder" in capsys.readouterr().err
 
 
 def test_bag_info_of_a_written_bag(tmp_path, capsys):

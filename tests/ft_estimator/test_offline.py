@@ -164,9 +164,9 @@ def test_error_messages(tmp_path, capsys):
     err = _error(tmp_path, capsys, f"{head}\n" + good.replace("0.1", "nan", 1) + "\n")
     assert "line 2, column 'joint_1.position': 'nan' is not a finite number" in err
     err = _error(tmp_path, capsys, f"{head},elbow.position\n{good},0\n")
-    assert "unknown joint 'elbow' (column 'elbow.position')" in err
+    assert "column 'elbow.position': unknown joint 'elbow'" in err
     err = _error(tmp_path, capsys, f"{head}\n{good}\n{good}\n")
-    assert "line 3: time 0.0 s is not after the previous row's 0.0 s" in err
+    assert "line 3, column 'time': 0.0 is not after the previous row's 0.0" in err
     err = _error(tmp_path, capsys, f"{head}\n{good}\n", ["--joints", "joint_1,wrist"])
     assert "unknown joints ['wrist']" in err
     err = _error(tmp_path, capsys, f"{head}\n{good}\n", ["--params", str(tmp_path / "none.yaml")])

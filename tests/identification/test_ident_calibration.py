@@ -75,7 +75,7 @@ def test_calibrate_command(tmp_path, capsys):
     bad = tmp_path / "bad.csv"
     bad.write_text("axis,load,reading.fx\nfx,1,2\n")
     assert main(["--input", str(bad), "--output", str(out)]) == 1
-    assert "lacks column(s)" in capsys.readouterr().err
+    assert "header: missing column 'reading.fy'" in capsys.readouterr().err
     only_primary = [r for r in records if r.kind != "cross"]
     with pytest.raises(CalibrationError, match="ill-conditioned"):
         calibrate_b10(only_primary)

@@ -90,13 +90,16 @@ def test_identify_errors(tmp_path, mass_data, capsys):
     (tmp_path / "bad.csv").write_text(text)
     args = ["--urdf", "puma550", "--output", str(tmp_path / "o.yaml")]
     assert main(["mass", "--input", str(tmp_path / "bad.csv")] + args) == 1
-    assert "lacks column(s) ['joint_3.position']" in capsys.readouterr().err
+    assert "column 'joint_three.position': unknown joint 'joint_three'" in capsys.readouterr().err
+    (tmp_path / "short.csv").write_text(path.read_text().replace("joint_3.position", "joint_3.pos", 1))
+    assert main(["mass", "--input", str(tmp_path / "short.csv")] + args) == 1
+    assert "missing column 'joint_3.position'" in capsys.readouterr().err
     few = ds.select(slice(0, 3 * 40))
     write_csv(tmp_path / "few.csv", few)
     assert main(["mass", "--input", str(tmp_path / "few.csv")] + args) == 1
     assert "too few poses: 3 stops" in capsys.readouterr().err
     assert main(["mass", "--input", str(tmp_path / "nothere.csv")] + args) == 1
-    assert "not found" in capsys.readouterr().err
+    assert "nothere.csv: no such samples CSV" in capsys.readouterr().err
     assert main(["mass", "--input", str(path), "--urdf", "nosuchrobot", "--output", str(tmp_path / "o.yaml")]) == 1
     assert "unknown robot" in capsys.readouterr().err
     assert main(["mass", "--input", str(path), "--axes", "mx,foo"] + args) == 1

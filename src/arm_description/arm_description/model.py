@@ -24,6 +24,8 @@ import numpy as np
 import pinocchio as pin
 
 from arm_description.chain import Chain
+from basesense_io import InputError
+from basesense_io.urdf import parse_urdf, read_urdf
 
 SENSOR_FRAME = "base_ft_sensor"
 
@@ -86,13 +88,16 @@ class ArmModel:
         self.source = source
         self.urdf_xml = urdf_xml
         self.sensor_frame = sensor_frame
-        root = ET.fromstring(urdf_xml)
+        root = parse_urdf(urdf_xml, source)
         link_names = {link.get("name") for link in root.findall("link")}
         if sensor_frame not in link_names:
             raise ValueError(
                 f"sensor frame '{sensor_frame}' is not a link of {source}; links: {sorted(link_names)}"
             )
-        self.model = pin.buildModelFromXML(urdf_xml)
+        try:
+            self.model = pin.buildModelFromXML(urdf_xml)
+        except (RuntimeError, ValueError) as err:  # pinocchio's URDF parser: a URDF it cannot build
+            raise InputError(source, "", f"not a URDF pinocchio can build ({err})") from None
         self.data = self.model.createData()
         self._sensor_id = self.model.getFrameId(sensor_frame)
         above = ET.tostring(_strip_below(root, sensor_frame), encoding="unicode")
@@ -105,11 +110,13 @@ class ArmModel:
 
     @classmethod
     def from_urdf(cls, path: str | Path, sensor_frame: str = SENSOR_FRAME) -> "ArmModel":
-        """The model of the URDF file ``path`` (FileNotFoundError if there is none)."""
+        """The model of the URDF file ``path`` (FileNotFoundError if there is none; an
+        :class:`basesense_io.InputError` if it is not a URDF: not text, not well-formed XML, ...)."""
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"URDF file not found: {path}")
-        return cls(path.read_text(), sensor_frame, source=str(path))
+        text, _ = read_urdf(path)
+        return cls(text, sensor_frame, source=str(path))
 
     # ----------------------------------------------------------------- structure
     def _joint_infos(self, root: ET.Element) -> list[JointInfo]:

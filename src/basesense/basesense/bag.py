@@ -1,4 +1,5 @@
-"""``basesense bag info <bag>``: what a rosbag2 bag holds (like ``ros2 bag info``).
+"""``basesense bag info|reindex <bag>``: what a rosbag2 bag holds (like ``ros2 bag info``), and
+recovering one whose recording was killed (like ``ros2 bag reindex``; :mod:`basesense_io.reindex`).
 
 Reads the bag with the ``rosbags`` library (MCAP or sqlite3 storage) and prints files, size,
 storage, duration, start and end, the message count, and per topic its type, count and
@@ -9,12 +10,9 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-
-import yaml
-
-from .ros_env import CommandError
 
 
 @dataclass
@@ -50,39 +48,28 @@ class BagInfo:
 
 
 def read_bag_info(path: Path | str) -> BagInfo:
-    """Summary of the rosbag2 bag folder ``path``; :class:`CommandError` if it is not one."""
-    from rosbags.rosbag2 import Reader
-    from rosbags.rosbag2.errors import ReaderError
+    """Summary of the rosbag2 bag folder ``path``; :class:`basesense_io.InputError` if it is not a
+    readable one (an unfinished recording is pointed to ``basesense bag reindex``)."""
+    from basesense_io.bag import check_bag, open_bag
 
     path = Path(path)
-    if not path.exists():
-        raise CommandError(f"bag {str(path)!r} does not exist")
-    meta_path = path / "metadata.yaml"
-    if path.is_dir() and not meta_path.is_file():
-        raise CommandError(f"{path} has no metadata.yaml: not a rosbag2 bag, or its recording "
-                           "was killed before it could be closed")
-    try:
-        with Reader(path) as reader:
-            meta = {}
-            if meta_path.is_file():
-                meta = yaml.safe_load(meta_path.read_text())["rosbag2_bagfile_information"]
-            topics = [TopicInfo(c.topic, c.msgtype, c.msgcount,
-                                getattr(c.ext, "serialization_format", "cdr"))
-                      for c in reader.connections]
-            count = reader.message_count
-            # rosbags' end_time is just after the last message; ros2 bag info shows the last one
-            start, end = (reader.start_time, reader.end_time - 1) if count else (0, 0)
-            files = list(meta.get("relative_file_paths", [path.name]))
-            return BagInfo(
-                path=path, storage=meta.get("storage_identifier", path.suffix.lstrip(".")),
-                files=files,
-                size=sum(f.stat().st_size for f in (path.iterdir() if path.is_dir() else [path])
-                         if f.is_file()),
-                start_ns=start, end_ns=end, message_count=count,
-                ros_distro=reader.ros_distro, version=int(meta.get("version", 0)),
-                topics=sorted(topics, key=lambda t: t.name))
-    except (ReaderError, KeyError, yaml.YAMLError) as exc:
-        raise CommandError(f"cannot read bag {str(path)!r}: {exc}") from None
+    meta = check_bag(path)
+    with open_bag(path) as reader:
+        topics = [TopicInfo(c.topic, c.msgtype, c.msgcount, getattr(c.ext, "serialization_format", "cdr"))
+                  for c in reader.connections]
+        count = reader.message_count
+        # rosbags' end_time is just after the last message; ros2 bag info shows the last one
+        start, end = (reader.start_time, reader.end_time - 1) if count else (0, 0)
+        files = list(meta.get("relative_file_paths", [path.name]))
+        try:
+            version = int(meta.get("version", 0))
+        except (TypeError, ValueError):
+            version = 0
+        return BagInfo(
+            path=path, storage=str(meta.get("storage_identifier", "")), files=files,
+            size=sum(f.stat().st_size for f in path.iterdir() if f.is_file()),
+            start_ns=start, end_ns=end, message_count=count,
+            ros_distro=reader.ros_distro, version=version, topics=sorted(topics, key=lambda t: t.name))
 
 
 def _size(n: int) -> str:
@@ -129,11 +116,35 @@ def _info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _reindex(args: argparse.Namespace) -> int:
+    from basesense_io.outputs import check_outputs
+    from basesense_io.reindex import reindex
+
+    source = Path(args.bag)
+    output = Path(args.output) if args.output else source.with_name(source.name.rstrip("/") + "_reindexed")
+    check_outputs({"--output": output}, [source])
+    result = reindex(source, output)
+    topics = ", ".join(f"{t}: {n}" for t, n in sorted(result.per_topic.items())) or "no topics"
+    state = ("the file was complete" if result.complete else
+             f"{result.bytes_lost} bytes at the end were cut off or unreadable ({result.stopped})")
+    print(f"[bag reindex] recovered {result.messages} messages ({topics}) from {source} into {output}; "
+          f"{state}; {source} is unchanged", file=sys.stderr)
+    return 0
+
+
 def add_parser(subparsers) -> None:
-    parser = subparsers.add_parser("bag", help="inspect rosbag2 bags (like ros2 bag info)",
+    parser = subparsers.add_parser("bag", help="inspect and recover rosbag2 bags (like ros2 bag info, reindex)",
                                    description=__doc__,
                                    formatter_class=argparse.RawDescriptionHelpFormatter)
     verbs = parser.add_subparsers(dest="verb", metavar="<verb>", required=True)
     p = verbs.add_parser("info", help="duration, start/end, message counts per topic, storage")
     p.add_argument("bag", help="bag folder")
     p.set_defaults(func=_info)
+    p = verbs.add_parser(
+        "reindex", help="recover an MCAP bag whose recording was killed: a new bag with metadata.yaml",
+        description="Read every complete message of the bag's MCAP file(s) front to back (the mcap "
+                    "library's stream reader, which needs no summary) and write them to a new bag with "
+                    "a proper summary and metadata.yaml. The original bag is only read.")
+    p.add_argument("bag", help="bag folder (or .mcap file) to recover")
+    p.add_argument("--output", "-o", help="new bag folder to create (default: <bag>_reindexed)")
+    p.set_defaults(func=_reindex)

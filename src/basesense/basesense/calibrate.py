@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 try:
     from .ros_env import CommandError
@@ -47,13 +46,44 @@ def _format(C) -> str:
     return "\n".join("  " + " ".join(f"{x:10.5f}" for x in row) for row in C)
 
 
+def read_true_matrix(path) -> list[float]:
+    """--true-matrix: 36 numbers (C row-major) as YAML (``calibration_matrix:`` at the top or under
+    ``sensor:``, as ``basesense calibrate`` writes it, or a list, flat or 6x6) or as plain numbers
+    separated by commas or blanks; InputError naming the key and what was expected otherwise."""
+    from basesense_io import InputError
+    from basesense_io.text import read_text
+    from basesense_io.yamldoc import key, numbers, parse_yaml
+
+    text = read_text(path, "true matrix file")
+    try:
+        doc = parse_yaml(text, path)
+    except InputError:
+        doc = text  # not YAML: plain numbers
+    if isinstance(doc, str):
+        try:
+            return numbers([float(x) for x in doc.replace(",", " ").split()], path, "(numbers)", 36)
+        except ValueError:
+            raise InputError(path, "", "expected 36 numbers (C row-major), as YAML or separated by commas or "
+                                       "blanks") from None
+    if isinstance(doc, dict):
+        where = "sensor.calibration_matrix" if "sensor" in doc else "calibration_matrix"
+        doc = key(doc, where, path, "36 numbers (C row-major)")
+    else:
+        where = "(top level)"
+    if isinstance(doc, list) and all(isinstance(row, list) for row in doc):
+        doc = [x for row in doc for x in row]
+    return numbers(doc, path, where, 36)
+
+
 def run(args) -> int:
     import numpy as np
     import yaml
 
+    from basesense_io.outputs import check_outputs, write_text
     from identification.calibration import (AXES, CalibrationError, calibrate_b10, calibrate_standard,
                                             frobenius_error, read_loads_csv)
 
+    check_outputs({"--output": args.output}, [args.input, args.true_matrix])
     try:
         records = read_loads_csv(args.input)
         cal = calibrate_b10(records, intercept=not args.no_intercept)
@@ -61,15 +91,7 @@ def run(args) -> int:
         std_pure = calibrate_standard(records, use_nominal=False) if args.standard else None
     except CalibrationError as exc:
         raise CommandError(str(exc)) from None
-    true = None
-    if args.true_matrix:
-        text = Path(args.true_matrix).read_text()
-        try:
-            doc = yaml.safe_load(text)
-            vals = doc["calibration_matrix"] if isinstance(doc, dict) else doc
-        except yaml.YAMLError:
-            vals = text.replace(",", " ").split()
-        true = np.asarray(vals, float).reshape(6, 6)
+    true = np.asarray(read_true_matrix(args.true_matrix)).reshape(6, 6) if args.true_matrix else None
     doc = cal.to_dict()
     doc["data"] = {"source": str(args.input), "records": len(records),
                    "zero_load_records": sum(r.axis < 0 for r in records)}
@@ -98,7 +120,7 @@ def run(args) -> int:
         print("relative Frobenius error against the true C: " + ", ".join(f"{k} {v:.4g}" for k, v in errs.items()))
     header = ("# basesense calibration (thesis Appendix B, eq B.10): wrench = C (reading - offset)\n"
               "# sensor.calibration_matrix is C row-major (6x6), sensor.offset the reading at zero load.\n")
-    Path(args.output).write_text(header + yaml.safe_dump(doc, sort_keys=False, width=140))
+    write_text(args.output, header + yaml.safe_dump(doc, sort_keys=False, width=140))
     print(f"wrote {args.output}", file=sys.stderr)
     return 0
 
@@ -108,9 +130,11 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command")
     add_parser(sub)
     args = parser.parse_args(["calibrate"] + list(sys.argv[1:] if argv is None else argv))
+    from basesense_io import InputError
+
     try:
         return int(args.func(args) or 0)
-    except CommandError as exc:
+    except (CommandError, InputError) as exc:
         print(f"basesense calibrate: error: {exc}", file=sys.stderr)
         return 1
 

@@ -40,9 +40,11 @@ def main(argv: list[str] | None = None) -> int:
     if getattr(args, "func", None) is None:
         parser.print_help(sys.stderr)
         return 2
+    from basesense_io import InputError
+
     try:
         return int(args.func(args) or 0)
-    except CommandError as exc:
+    except (CommandError, InputError) as exc:
         print(f"basesense {args.command}: error: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:

@@ -44,6 +44,8 @@ from pathlib import Path
 
 import numpy as np
 
+from basesense_io import InputError
+
 from .ros_env import CommandError
 
 WRENCH_COLUMNS = ["force.x", "force.y", "force.z", "torque.x", "torque.y", "torque.z"]
@@ -61,84 +63,34 @@ class Samples:
 
 # ------------------------------------------------------------------ input
 def read_csv(path: Path, joint_names: list[str]) -> Samples:
-    try:
-        f = open(path, newline="")
-    except OSError as err:
-        raise CommandError(f"cannot read {path}: {err.strerror}") from None
-    with f:
-        reader = csv.reader(f)
-        header = next(reader, None)
-        if not header:
-            raise CommandError(f"{path}: empty file (expected a header row)")
-        header = [h.strip() for h in header]
-        index = {name: k for k, name in enumerate(header)}
-        unknown = [h for h in header if h.endswith(".position") and h[: -len(".position")] not in joint_names]
-        if unknown:
-            raise CommandError(f"{path}: unknown joint '{unknown[0][:-len('.position')]}' (column "
-                               f"'{unknown[0]}'); the URDF's joints are {joint_names}")
-        required = ["time"] + [f"{j}.position" for j in joint_names] + WRENCH_COLUMNS
-        missing = [c for c in required if c not in index]
-        if missing:
-            raise CommandError(f"{path}: missing column '{missing[0]}'"
-                               + (f" (and {len(missing) - 1} more: {missing[1:]})" if len(missing) > 1 else ""))
-        vel_cols = [f"{j}.velocity" for j in joint_names]
-        has_velocity = all(c in index for c in vel_cols)
-        wanted = required + (vel_cols if has_velocity else [])
-        cols = [index[c] for c in wanted]
-        times, rows = [], []
-        for lineno, row in enumerate(reader, start=2):
-            if not row or all(not cell.strip() for cell in row):
-                continue
-            values = []
-            for name, k in zip(wanted, cols):
-                cell = row[k].strip() if k < len(row) else ""
-                try:
-                    x = float(cell)
-                except ValueError:
-                    raise CommandError(f"{path}: line {lineno}, column '{name}': {cell!r} is not a number") from None
-                if not math.isfinite(x):
-                    raise CommandError(f"{path}: line {lineno}, column '{name}': {cell!r} is not a finite number")
-                values.append(x)
-            if rows and values[0] <= rows[-1][0]:
-                raise CommandError(f"{path}: line {lineno}: time {values[0]} s is not after the previous "
-                                   f"row's {rows[-1][0]} s")
-            times.append(row[index["time"]].strip())
-            rows.append(values)
-    if not rows:
-        raise CommandError(f"{path}: no data rows")
-    data = np.array(rows)
-    n = len(joint_names)
-    return Samples(time=times, seconds=data[:, 0] - data[0, 0], position=data[:, 1:1 + n],
-                   velocity=data[:, 7 + n:7 + 2 * n] if has_velocity else None, wrench=data[:, 1 + n:7 + n])
+    """The samples CSV ``path`` (:func:`basesense_io.samples.read_samples_csv`: the convention and
+    its checks are shared with ``basesense identify``)."""
+    from basesense_io.samples import read_samples_csv
+
+    cols = read_samples_csv(path, joint_names)
+    return Samples(time=cols.time_text, seconds=cols.time - cols.time[0], position=cols.position,
+                   velocity=cols.velocity, wrench=cols.wrench)
 
 
 def read_bag(path: Path, joint_names: list[str], js_topic: str, wrench_topic: str, tolerance: float,
              sensor_frame: str, stderr=sys.stderr) -> Samples:
-    from rosbags.rosbag2 import Reader
-    from rosbags.typesys import Stores, get_typestore
-
+    from basesense_io.bag import messages, open_bag, stamp_ns
     from basesense_ros.messages import select
     from basesense_ros.stamp_join import StampJoin
 
-    typestore = get_typestore(Stores.ROS2_JAZZY)
-    try:
-        reader = Reader(path)
-        reader.open()
-    except Exception as err:  # rosbags raises its own error types for a bad directory
-        raise CommandError(f"cannot open bag {path}: {err}") from None
-    try:
+    with open_bag(path) as reader:
         topics = {c.topic: c for c in reader.connections}
         for topic, kind in ((js_topic, "sensor_msgs/msg/JointState"), (wrench_topic, "geometry_msgs/msg/WrenchStamped")):
             if topic not in topics:
-                raise CommandError(f"bag {path} has no topic '{topic}'; topics: {sorted(topics)}")
+                raise InputError(path, f"topic {topic}", f"not in the bag (expected {kind}); "
+                                                         f"the topics are {sorted(topics)}")
             if topics[topic].msgtype != kind:
-                raise CommandError(f"bag {path}: topic '{topic}' is {topics[topic].msgtype}, expected {kind}")
+                raise InputError(path, f"topic {topic}", f"is {topics[topic].msgtype}, expected {kind}")
         join = StampJoin((wrench_topic, js_topic), int(round(tolerance * NS)))
         pairs, skipped = [], {}
         conns = [c for c in reader.connections if c.topic in (js_topic, wrench_topic)]
-        for conn, _, raw in reader.messages(connections=conns):
-            msg = typestore.deserialize_cdr(raw, conn.msgtype)
-            stamp = msg.header.stamp.sec * NS + msg.header.stamp.nanosec
+        for conn, _, msg in messages(reader, conns, path):
+            stamp = stamp_ns(msg)
             try:
                 if conn.topic == js_topic:
                     q = select(msg, "position", joint_names)
@@ -158,16 +110,15 @@ def read_bag(path: Path, joint_names: list[str], js_topic: str, wrench_topic: st
                 continue
             offer = join.offer(conn.topic, stamp, payload)
             if offer.restarted:
-                raise CommandError(f"bag {path}: stamps on {conn.topic} jump back at "
-                                   f"{stamp / NS:.9f} s (two runs in one bag?)")
+                raise InputError(path, f"topic {conn.topic}", f"stamps jump back at {stamp / NS:.9f} s "
+                                                              "(two runs in one bag?); expected one run")
             pairs += offer.joined
-    finally:
-        reader.close()
     for topic, reasons in skipped.items():
         print(f"basesense estimate: skipped {len(reasons)} malformed messages on {topic} (first: {reasons[0]})",
               file=stderr)
     if not pairs:
-        raise CommandError(f"bag {path}: no joint_states/base_wrench pairs within {tolerance} s")
+        raise InputError(path, f"topics {js_topic}, {wrench_topic}",
+                         f"no joint_states/base_wrench pairs within {tolerance} s")
     stamps = np.array([p.stamp for p in pairs], dtype=np.int64)
     velocity = [p.values[js_topic][1] for p in pairs]
     return Samples(time=[f"{s // NS}.{s % NS:09d}" for s in stamps],
@@ -208,8 +159,10 @@ def write_csv(out, times: list[str], names: list[str], torques: np.ndarray) -> N
 def run(args: argparse.Namespace) -> int:
     from arm_description import urdf_path
     from arm_description.model import ArmModel
+    from basesense_io.outputs import atomic_output, check_outputs
     from ft_estimator import EstimatorConfig, FilterConfig, TorqueEstimator, load_parameters
 
+    check_outputs({"--output": args.output}, [args.input, args.params, args.urdf])
     try:
         model = ArmModel.from_urdf(urdf_path(args.urdf), args.sensor_frame)
     except (FileNotFoundError, ValueError) as err:
@@ -227,7 +180,7 @@ def run(args: argparse.Namespace) -> int:
     except (ValueError, FileNotFoundError) as err:
         raise CommandError(str(err)) from None
     source = Path(args.input)
-    if source.is_dir():
+    if source.is_dir() or source.suffix in (".mcap", ".db3"):
         samples = read_bag(source, model.joint_names, args.joint_states_topic, args.wrench_topic,
                            args.stamp_tolerance, args.sensor_frame)
     elif source.is_file():
@@ -241,11 +194,8 @@ def run(args: argparse.Namespace) -> int:
     if args.output == "-":
         write_csv(sys.stdout, samples.time, estimator.output_names, torques)
     else:
-        try:
-            with open(args.output, "w", newline="") as out:
-                write_csv(out, samples.time, estimator.output_names, torques)
-        except OSError as err:
-            raise CommandError(f"cannot write {args.output}: {err.strerror}") from None
+        with atomic_output(args.output, "w", newline="") as out:
+            write_csv(out, samples.time, estimator.output_names, torques)
         print(f"basesense estimate: {len(torques)} samples, mode {config.mode}, joints "
               f"{estimator.output_names} -> {args.output}", file=sys.stderr)
     return 0
@@ -282,7 +232,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(["estimate", *(sys.argv[1:] if argv is None else argv)])
     try:
         return args.func(args)
-    except CommandError as exc:
+    except (CommandError, InputError) as exc:
         print(f"basesense estimate: error: {exc}", file=sys.stderr)
         return 1
 

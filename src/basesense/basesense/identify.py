@@ -139,17 +139,22 @@ def _load_model(args):
 
 def _errors(fn):
     def wrapped(args) -> int:
+        from basesense_io import InputError
+        from basesense_io.outputs import check_outputs
         from identification.calibration import CalibrationError
         from identification.data import DataError
         from identification.lsq import RankDeficientError
         from identification.pipeline import OptionError, StrictError, summary
 
         try:
+            inputs = [args.input, args.validate, args.calibration, args.urdf, getattr(args, "static", None),
+                      getattr(args, "validate_static", None)]
+            check_outputs({"--output": args.output, "--plot": args.plot, "--report": args.report}, inputs)
             return fn(args)
         except StrictError as exc:
             print(summary(exc.result))
             raise CommandError(str(exc)) from None
-        except (DataError, RankDeficientError, CalibrationError, OptionError) as exc:
+        except (InputError, DataError, RankDeficientError, CalibrationError, OptionError) as exc:
             raise CommandError(str(exc)) from None
     return wrapped
 

@@ -11,7 +11,11 @@ Jazzy typestore, else the ``.msg`` files installed with the package), and the pu
 ``--all`` records every topic that has a publisher and keeps discovering new ones. Named topics
 are subscribed as soon as they have a publisher. SIGINT (Ctrl-C), SIGTERM or ``--duration``
 (counted from the first subscription, so discovery time does not shorten the recording) stop the
-recording; the bag is then closed with every received message in it.
+recording; the bag is then closed with every received message in it. A recorder killed without a
+chance to close (SIGKILL, power loss) leaves an MCAP file without summary and no metadata.yaml:
+every 0.25 s (:data:`basesense_io.bag.FLUSH_PERIOD`) the messages received since the last time are
+written out as a closed MCAP chunk, so such a kill loses at most the last 0.25 s of messages, and
+``basesense bag reindex <bag>`` recovers the rest into a new, complete bag.
 """
 
 from __future__ import annotations
@@ -170,6 +174,7 @@ class Recorder:
         self.counts: dict[str, int] = {}
         self._subscriptions = []
         self._skipped: set[str] = set()
+        self._last_flush = time.monotonic()
 
     @property
     def message_count(self) -> int:
@@ -228,12 +233,24 @@ class Recorder:
             stamp = info.get("received_timestamp") if isinstance(info, dict) else None
             self.writer.write(connection, int(stamp) if stamp else time.time_ns(), data)
             self.counts[topic] += 1
+            self.flush_if_due()
 
         self._subscriptions.append(self.session.node.create_subscription(
             msg_class, topic, on_message, adapted_qos(self.session.node, topic, depth=self.depth),
             raw=True))
         self.log(f"[record] subscribed to {topic} [{type_name}]")
         return True
+
+    def flush_if_due(self) -> None:
+        """Every :data:`basesense_io.bag.FLUSH_PERIOD` s, the messages written since the last time go to
+        the file as a closed MCAP chunk (:func:`basesense_io.bag.flush_mcap_writer`): a SIGKILL loses at
+        most the messages of that period, ``basesense bag reindex`` recovers the rest."""
+        from basesense_io.bag import FLUSH_PERIOD, flush_mcap_writer
+
+        now = time.monotonic()
+        if self.writer is not None and now - self._last_flush >= FLUSH_PERIOD:
+            self._last_flush = now
+            flush_mcap_writer(self.writer)
 
     def drain(self, seconds: float = 0.3) -> None:
         """Let messages already received by DDS reach the bag."""
@@ -287,6 +304,7 @@ def record(args: argparse.Namespace) -> int:
                             f" within {args.timeout:g} s (ROS domain {session.domain_id}); "
                             f"the empty bag {path} was closed")
                     session.spin_once(0.05)
+                    recorder.flush_if_due()
                 recorder.drain()
             finally:
                 recorder.close()

@@ -20,7 +20,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from arm_description.model import ArmModel
 from ft_estimator.calibration import Calibration, _finite
@@ -71,7 +70,10 @@ def parse_parameters(doc: dict, source: str = "<dict>") -> IdentifiedParameters:
         except ValueError as err:
             raise ValueError(f"{source}: {err}") from None
     links = {}
-    for name, entry in (doc.get("links") or {}).items():
+    raw_links = doc.get("links") or {}
+    if not isinstance(raw_links, dict):
+        raise ValueError(f"{source}: 'links' must be a mapping of link name to mass, com, inertia")
+    for name, entry in raw_links.items():
         if not isinstance(entry, dict):
             raise ValueError(f"{source}: links.{name} must be a mapping with mass, com, inertia")
         missing = [k for k in ("mass", "com", "inertia") if k not in entry]
@@ -95,9 +97,6 @@ def load_parameters(path: str | Path) -> IdentifiedParameters:
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"parameter file not found: {path}")
-    with open(path) as f:
-        try:
-            doc = yaml.safe_load(f)
-        except yaml.YAMLError as err:
-            raise ValueError(f"{path}: not valid YAML: {err}") from None
-    return parse_parameters(doc, str(path))
+    from basesense_io.yamldoc import load_yaml
+
+    return parse_parameters(load_yaml(path, "parameter file"), str(path))

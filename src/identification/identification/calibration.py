@@ -129,32 +129,35 @@ def frobenius_error(C_est: np.ndarray, C_true: np.ndarray) -> float:
 
 # -------------------------------------------------------------------------------- CSV
 def read_loads_csv(path: str | Path) -> list[LoadRecord]:
-    path = Path(path)
-    if not path.is_file():
-        raise CalibrationError(f"load file not found: {path}")
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        cols = reader.fieldnames or []
-        need = ["axis", "load"] + [f"reading.{a}" for a in AXES]
-        missing = [c for c in need if c not in cols]
-        if missing:
-            raise CalibrationError(f"{path} lacks column(s) {missing}; it has {cols}")
-        has_nom = all(f"nominal.{a}" in cols for a in AXES)
-        has_true = all(f"true.{a}" in cols for a in AXES)
-        out = []
-        for k, row in enumerate(reader, start=2):
-            ax = row["axis"].strip().lower()
-            if ax not in AXES and ax not in ("none", "", "zero"):
-                raise CalibrationError(f"{path} line {k}: axis {row['axis']!r} is not one of {AXES} or none")
-            try:
-                rec = LoadRecord(AXES.index(ax) if ax in AXES else -1, float(row["load"] or 0.0),
-                                 np.array([float(row[f"reading.{a}"]) for a in AXES]),
-                                 np.array([float(row[f"nominal.{a}"]) for a in AXES]) if has_nom else None,
-                                 (row.get("kind") or ("zero" if ax not in AXES else "primary")).strip(),
-                                 np.array([float(row[f"true.{a}"]) for a in AXES]) if has_true else None)
-            except ValueError as exc:
-                raise CalibrationError(f"{path} line {k}: {exc}") from None
-            out.append(rec)
+    """The load CSV ``path`` (read by :func:`basesense_io.table.read_table`: text, header, duplicate
+    columns and numbers checked with line and column); CalibrationError for a bad axis."""
+    from basesense_io.table import read_table
+
+    table = read_table(path, "load CSV")
+    path = table.path
+    table.require(["axis", "load"] + [f"reading.{a}" for a in AXES])
+    has_nom = all(table.has(f"nominal.{a}") for a in AXES)
+    has_true = all(table.has(f"true.{a}") for a in AXES)
+    axes, kinds = table.text("axis"), table.text("kind") if table.has("kind") else [""] * len(table.rows)
+    loads = [c if c else "0" for c in table.text("load")]
+    readings = table.numbers([f"reading.{a}" for a in AXES])
+    nominal = table.numbers([f"nominal.{a}" for a in AXES]) if has_nom else None
+    true = table.numbers([f"true.{a}" for a in AXES]) if has_true else None
+    out = []
+    for k, (line, _) in enumerate(table.rows):
+        ax = axes[k].lower()
+        if ax not in AXES and ax not in ("none", "", "zero"):
+            raise CalibrationError(f"{path} line {line}: axis {axes[k]!r} is not one of {AXES} or none")
+        try:
+            load = float(loads[k])
+        except ValueError:
+            raise CalibrationError(f"{path} line {line}, column 'load': {loads[k]!r} is not a number") from None
+        if not np.isfinite(load):
+            raise CalibrationError(f"{path} line {line}, column 'load': {loads[k]!r} is not a finite number")
+        out.append(LoadRecord(AXES.index(ax) if ax in AXES else -1, load, readings[k],
+                              nominal[k] if has_nom else None,
+                              kinds[k] or ("zero" if ax not in AXES else "primary"),
+                              true[k] if has_true else None))
     if not out:
         raise CalibrationError(f"{path} has no records")
     return out
@@ -166,7 +169,9 @@ def write_loads_csv(path: str | Path, records: list[LoadRecord]) -> None:
     true = all(r.true is not None for r in records)
     cols += [f"nominal.{a}" for a in AXES] if nominal else []
     cols += [f"true.{a}" for a in AXES] if true else []
-    with open(path, "w", newline="") as f:
+    from basesense_io.outputs import atomic_output
+
+    with atomic_output(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(cols)
         for r in records:

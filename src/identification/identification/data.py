@@ -19,7 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-WRENCH_COLUMNS = ("force.x", "force.y", "force.z", "torque.x", "torque.y", "torque.z")
+from basesense_io.bag import bag_folder, messages, open_bag, stamp_ns
+from basesense_io.samples import WRENCH_COLUMNS, read_samples_csv
 
 
 class DataError(ValueError):
@@ -104,48 +105,11 @@ class SampleLog:
 
 # ----------------------------------------------------------------------------------------- CSV
 def read_csv(path: str | Path, joint_names: list[str], extra_columns=()) -> Dataset:
-    """A CSV in the convention above; DataError naming a missing column."""
-    path = Path(path)
-    if not path.is_file():
-        raise DataError(f"input file not found: {path}")
-    with open(path) as f:
-        header = f.readline().strip()
-    if not header:
-        raise DataError(f"{path} is empty")
-    cols = [c.strip() for c in header.split(",")]
-    index = {c: i for i, c in enumerate(cols)}
-    need = ["time"] + [f"{j}.position" for j in joint_names] + list(WRENCH_COLUMNS)
-    missing = [c for c in need if c not in index]
-    if missing:
-        hint = ""
-        if any(c.endswith(".position") for c in missing):
-            hint = f" (one '<joint>.position' column per URDF joint: {joint_names})"
-        raise DataError(f"{path} lacks column(s) {missing}{hint}; it has {cols}")
-    vel_cols = [f"{j}.velocity" for j in joint_names]
-    eff_cols = [f"{j}.effort" for j in joint_names]
-    has_vel = all(c in index for c in vel_cols)
-    has_eff = all(c in index for c in eff_cols)
-    extra = [c for c in extra_columns if c in index]
-    use = need + (vel_cols if has_vel else []) + (eff_cols if has_eff else []) + extra
-    try:
-        arr = np.loadtxt(path, delimiter=",", skiprows=1, usecols=[index[c] for c in use], ndmin=2)
-    except ValueError as exc:
-        raise DataError(f"{path}: not numeric CSV data ({exc})") from None
-    if arr.shape[0] == 0:
-        raise DataError(f"{path} has a header but no samples")
-    n = len(joint_names)
-    k = 1 + n + 6
-    vel = arr[:, k:k + n] if has_vel else None
-    k += n if has_vel else 0
-    eff = arr[:, k:k + n] if has_eff else None
-    k += n if has_eff else 0
-    ds = Dataset(arr[:, 0], list(joint_names), arr[:, 1:1 + n], arr[:, 1 + n:1 + n + 6], vel, eff, str(path))
-    for j, c in enumerate(extra):
-        ds.extra[c] = arr[:, k + j]
-    if not np.all(np.isfinite(arr)):
-        bad = sorted({use[j] for j in np.flatnonzero(~np.isfinite(arr).all(axis=0))})
-        raise DataError(f"{path}: non-finite values in column(s) {bad}")
-    return ds
+    """A samples CSV (:func:`basesense_io.samples.read_samples_csv`: the convention and its checks
+    are shared with ``basesense estimate``); ``extra_columns`` kept in ``Dataset.extra`` when present."""
+    cols = read_samples_csv(path, joint_names, extra_columns)
+    return Dataset(cols.time, list(joint_names), cols.position, cols.wrench, cols.velocity, cols.effort,
+                   str(path), dict(cols.extra))
 
 
 def write_csv(path: str | Path, ds: Dataset, extra: dict[str, np.ndarray] | None = None) -> None:
@@ -160,7 +124,10 @@ def write_csv(path: str | Path, ds: Dataset, extra: dict[str, np.ndarray] | None
     for name, values in (extra or {}).items():
         cols.append(name)
         parts.append(np.asarray(values, float).reshape(len(ds), -1)[:, :1])
-    np.savetxt(path, np.hstack(parts), delimiter=",", header=",".join(cols), comments="", fmt="%.17g")
+    from basesense_io.outputs import atomic_output
+
+    with atomic_output(path, "w") as f:
+        np.savetxt(f, np.hstack(parts), delimiter=",", header=",".join(cols), comments="", fmt="%.17g")
 
 
 # ----------------------------------------------------------------------------------------- bags
@@ -190,20 +157,15 @@ def _pick(connections, msgtype: str, topic: str | None, default: str, path) -> l
 def read_bag(path: str | Path, joint_names: list[str], joint_states_topic: str | None = None,
              wrench_topic: str | None = None) -> Dataset:
     """joint_states + base_wrench from a rosbag2 directory, matched by header stamp."""
-    from rosbags.rosbag2 import Reader
-
     path = Path(path)
-    if not path.exists():
-        raise DataError(f"bag not found: {path}")
     store = _typestore()
     js: dict[int, tuple] = {}
     wr: dict[int, np.ndarray] = {}
-    with Reader(path) as reader:
+    with open_bag(path) as reader:
         cjs = _pick(reader.connections, "sensor_msgs/msg/JointState", joint_states_topic, "joint_states", path)
         cwr = _pick(reader.connections, "geometry_msgs/msg/WrenchStamped", wrench_topic, "base_wrench", path)
-        for conn, _, raw in reader.messages(connections=cjs + cwr):
-            msg = store.deserialize_cdr(raw, conn.msgtype)
-            stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        for conn, _, msg in messages(reader, cjs + cwr, path, store):
+            stamp = stamp_ns(msg)
             if conn.msgtype.endswith("JointState"):
                 index = {n: i for i, n in enumerate(msg.name)}
                 missing = [j for j in joint_names if j not in index]
@@ -277,5 +239,5 @@ def read_input(path: str | Path, joint_names: list[str], joint_states_topic=None
     """A CSV file or a rosbag2 directory (or .mcap/.db3 file inside one)."""
     path = Path(path)
     if path.is_dir() or path.suffix in (".mcap", ".db3"):
-        return read_bag(path.parent if path.is_file() else path, joint_names, joint_states_topic, wrench_topic)
+        return read_bag(bag_folder(path), joint_names, joint_states_topic, wrench_topic)
     return read_csv(path, joint_names)

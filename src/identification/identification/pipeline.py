@@ -251,7 +251,9 @@ def write_report(path, result, title: str) -> None:
             lines.append(f"| {link} | {m:.4g} | {yn(c['mass_positive'])} | {yn(c['inertia_positive_definite'])} "
                          f"| {yn(c['triangle_inequalities'])} |")
         lines += ["", f"Realisation: {result.realisation['method']}."]
-    Path(path).write_text("\n".join(lines) + "\n")
+    from basesense_io.outputs import write_text
+
+    write_text(path, "\n".join(lines) + "\n")
 
 
 def _write(result, outputs: Outputs, samples: Dataset | None, title: str, validate=None, strict=False) -> None:
@@ -345,15 +347,12 @@ def identify_inertial_data(model, ds: Dataset, outputs: Outputs, options: Inerti
 # ------------------------------------------------------------------------------ from files
 def load_calibration(path) -> dict:
     """A calibration YAML (``basesense calibrate``): {offset, calibration_matrix (36), source}."""
-    import yaml
+    from basesense_io.yamldoc import key, load_yaml, numbers
 
-    try:
-        doc = yaml.safe_load(Path(path).read_text())
-        sensor = doc["sensor"]
-        C = np.asarray(sensor["calibration_matrix"], float).reshape(6, 6)
-        o = np.asarray(sensor["offset"], float).reshape(6)
-    except (OSError, KeyError, TypeError, ValueError) as exc:
-        raise DataError(f"--calibration {path}: not a calibration file ({exc})") from None
+    doc = load_yaml(path, "calibration file")
+    C = np.asarray(numbers(key(doc, "sensor.calibration_matrix", path, "36 numbers (C, row-major)"), path,
+                           "sensor.calibration_matrix", 36)).reshape(6, 6)
+    o = np.asarray(numbers(key(doc, "sensor.offset", path, "6 numbers"), path, "sensor.offset", 6))
     return {"offset": o, "calibration_matrix": C.ravel(), "source": str(path)}
 
 

@@ -162,7 +162,9 @@ class Identification:
         """Write the parameter YAML, ``header`` as a comment block on top."""
         text = yaml.safe_dump(self.to_dict(), sort_keys=False, width=140)
         comment = "".join(f"# {line}\n" if line else "#\n" for line in header.splitlines())
-        Path(path).write_text(comment + text)
+        from basesense_io.outputs import write_text
+
+        write_text(path, comment + text)
 
 
 def load(path: str | Path) -> dict:
