@@ -64,7 +64,7 @@ class Table:
         if bad.size:
             k = int(bad[0]) + 1
             raise InputError(self.path, f"line {self.rows[k][0]}, column '{name}'",
-                             f"{values[k]!r} is not after the previous row's {values[k - 1]!r} "
+                             f"{float(values[k])!r} is not after the previous row's {float(values[k - 1])!r} "
                              "(expected strictly increasing)")
 
 
