@@ -84,6 +84,7 @@ def run(args) -> int:
                                             frobenius_error, read_loads_csv)
 
     check_outputs({"--output": args.output}, [args.input, args.true_matrix])
+    true = np.asarray(read_true_matrix(args.true_matrix)).reshape(6, 6) if args.true_matrix else None
     try:
         records = read_loads_csv(args.input)
         cal = calibrate_b10(records, intercept=not args.no_intercept)
@@ -91,7 +92,6 @@ def run(args) -> int:
         std_pure = calibrate_standard(records, use_nominal=False) if args.standard else None
     except CalibrationError as exc:
         raise CommandError(str(exc)) from None
-    true = np.asarray(read_true_matrix(args.true_matrix)).reshape(6, 6) if args.true_matrix else None
     doc = cal.to_dict()
     doc["data"] = {"source": str(args.input), "records": len(records),
                    "zero_load_records": sum(r.axis < 0 for r in records)}
