@@ -8,12 +8,21 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from contextlib import contextmanager
+from functools import lru_cache
 from pathlib import Path
 
 from basesense_io.errors import InputError
 from basesense_io.yamldoc import key, load_yaml, mapping
 
 NS = 1_000_000_000
+
+
+@lru_cache(maxsize=1)
+def jazzy_typestore():
+    """The rosbags ROS 2 Jazzy typestore (built once: it takes tens of ms). Do not register types in it."""
+    from rosbags.typesys import Stores, get_typestore
+
+    return get_typestore(Stores.ROS2_JAZZY)
 
 
 def reindex_hint(path: str | Path) -> str:
@@ -82,9 +91,7 @@ def messages(reader, connections, path: str | Path, typestore=None) -> Iterator[
     """``(connection, receive time ns, message)`` of ``connections`` in time order; a message that
     does not deserialize, or a storage file that breaks off, is an InputError naming the topic."""
     if typestore is None:
-        from rosbags.typesys import Stores, get_typestore
-
-        typestore = get_typestore(Stores.ROS2_JAZZY)
+        typestore = jazzy_typestore()
     path = Path(path)
     counts: dict[str, int] = {}
     it = reader.messages(connections=connections)

@@ -19,8 +19,8 @@ class InputError(ValueError):
 
     def __init__(self, file: str | Path, place: str, expected: str):
         self.file = str(file)
-        self.place = place
-        self.expected = expected
+        self.place = " ".join(place.split())
+        self.expected = " ".join(expected.split())  # one line, whatever a library's message holds
         super().__init__(str(self))
 
     def __str__(self) -> str:

@@ -50,14 +50,18 @@ def _mcap_files(source: Path) -> list[Path]:
     return files
 
 
-def _connection(writer, typestore, schema, channel):
+def _connection(writer, schema, channel):
     from rosbags.rosbag2.metadata import parse_qos
-    from rosbags.typesys import get_types_from_msg
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    from basesense_io.bag import jazzy_typestore
 
     msgtype = schema.name if schema is not None else ""
     msgdef = schema.data.decode("utf-8", "replace") if schema is not None else ""
     try:
-        if msgtype not in typestore.fielddefs:
+        typestore = jazzy_typestore()
+        if msgtype not in typestore.fielddefs:  # a type of its own: hashed from the file's definition
+            typestore = get_typestore(Stores.EMPTY)
             typestore.register(get_types_from_msg(msgdef, msgtype))
         rihs01 = typestore.hash_rihs01(msgtype)
     except Exception:  # a definition rosbags cannot parse: the data are still worth keeping
@@ -77,14 +81,12 @@ def reindex(source: str | Path, output: str | Path) -> ReindexResult:
     from mcap.records import Channel, Footer, Message, Schema
     from mcap.stream_reader import StreamReader
     from rosbags.rosbag2 import StoragePlugin, Writer
-    from rosbags.typesys import Stores, get_typestore
 
     source, output = Path(source), Path(output)
     files = _mcap_files(source)
     if output.exists():
         raise InputError(output, "", "already exists; choose another output bag folder")
     result = ReindexResult(source, output, bytes_total=sum(f.stat().st_size for f in files))
-    typestore = get_typestore(Stores.ROS2_JAZZY)
     writer = Writer(output, version=9, storage_plugin=StoragePlugin.MCAP)
     writer.open()
     try:
@@ -116,7 +118,7 @@ def reindex(source: str | Path, output: str | Path) -> ReindexResult:
                             continue  # a message before its channel: not a valid MCAP record order
                         if record.channel_id not in connections:
                             connections[record.channel_id] = _connection(
-                                writer, typestore, schemas.get(channel.schema_id), channel)
+                                writer, schemas.get(channel.schema_id), channel)
                         writer.write(connections[record.channel_id], record.log_time, record.data)
                         result.messages += 1
                         result.per_topic[channel.topic] = result.per_topic.get(channel.topic, 0) + 1

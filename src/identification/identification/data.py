@@ -132,9 +132,9 @@ def write_csv(path: str | Path, ds: Dataset, extra: dict[str, np.ndarray] | None
 
 # ----------------------------------------------------------------------------------------- bags
 def _typestore():
-    from rosbags.typesys import Stores, get_typestore
+    from basesense_io.bag import jazzy_typestore
 
-    return get_typestore(Stores.ROS2_JAZZY)
+    return jazzy_typestore()
 
 
 def _pick(connections, msgtype: str, topic: str | None, default: str, path) -> list:
