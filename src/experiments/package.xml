@@ -6,6 +6,7 @@
   <description>The experiment rig, ROS-free: config root, offline twin, tuning, experiment catalog, run plans, analysis, simulated identification data</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>basesense_io</exec_depend>
   <exec_depend>arm_description</exec_depend>
   <exec_depend>arm_sim</exec_depend>
   <exec_depend>ft_estimator</exec_depend>

@@ -90,3 +90,9 @@ def write_text(path: str | Path, text: str) -> None:
     """``text`` to ``path`` through :func:`atomic_output`."""
     with atomic_output(path, "w") as f:
         f.write(text)
+
+
+def save_figure(fig, path: str | Path, **savefig_args) -> None:
+    """A matplotlib figure to ``path`` through :func:`atomic_output` (the format from the suffix)."""
+    with atomic_output(path, "wb") as f:
+        fig.savefig(f, format=Path(path).suffix.lstrip(".") or "png", **savefig_args)

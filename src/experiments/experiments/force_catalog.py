@@ -31,6 +31,8 @@ from .plan import RunPlan, load_params, merge
 from force_control.contact import DEFAULT_SIGMA
 from .series import read
 
+from basesense_io.outputs import save_figure
+
 FORCE_GAINS = "config/controllers/puma550_force.yaml"
 FORCE_TOPICS = ["/clock", "joint_states", "base_wrench", "estimated_joint_torque", "effort_command", "force_state",
                 "sim/joint_states", "sim/base_wrench", "sim/contact_force"]
@@ -260,7 +262,7 @@ class ForceExperiment:
         axes[0][0].legend(fontsize=6, loc="upper left")
         fig.suptitle(f"{self.name}: {ctrl}, resolution ladders [N] vs time [s]", fontsize=9)
         fig.tight_layout()
-        fig.savefig(path, dpi=90)
+        save_figure(fig, path, dpi=90)
         plt.close(fig)
         return path.name
 

@@ -27,6 +27,8 @@ from experiments import force_tuning
 from experiments.paths import config_root
 from force_control.contact import DEFAULT_SIGMA
 
+from basesense_io.outputs import save_figure, write_text
+
 GAINS_FILE = config_root() / "config" / "controllers" / "puma550_force.yaml"
 STEP_LAWS = ("integral", "damping", "pole", "explicit")
 MISCALIBRATION = 0.9  # Mz gain of the miscalibrated sensor (step_miscalibrated)
@@ -90,7 +92,7 @@ def plot_steps(results, path):
     axes[-1].set_xlabel("s")
     axes[0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    save_figure(fig, path, dpi=90)
     plt.close(fig)
 
 
@@ -135,7 +137,7 @@ def plot_ladders(gains, setup, path, cases=(("implicit_pd", 10.0, False), ("impl
         ax.legend(fontsize=6, loc="upper left")
     axes[-1].set_xlabel("s")
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    save_figure(fig, path, dpi=90)
     plt.close(fig)
 
 
@@ -212,8 +214,7 @@ def main(argv=None) -> int:
         results["noise_seed2"] = run_resolution(gains, setup, a.jobs, noise=DEFAULT_SIGMA, seed=a.seed + 1,
                                                 laws=pick(("implicit_torque",)))
     results["wall_time_s"] = time.time() - t0
-    with open(out / "results.json", "w") as f:
-        json.dump(_plain(results), f, indent=1)
+    write_text(out / "results.json", json.dumps(_plain(results), indent=1))
     for line in summary_lines(results):
         print(line)
     print(f"wrote {out / 'results.json'}")

@@ -10,6 +10,8 @@ from pathlib import Path
 
 import yaml
 
+from basesense_io.outputs import write_text
+
 
 class ExperimentError(ValueError):
     """A plan or an analysis cannot be made; the message says which file, field or run and why."""
@@ -52,7 +54,7 @@ def write_params(folder: Path, plan: RunPlan) -> dict[str, Path]:
     files = {}
     for node, params in plan.params.items():
         path = folder / f"{node}.yaml"
-        path.write_text(yaml.safe_dump({node: {"ros__parameters": params}}, sort_keys=False))
+        write_text(path, yaml.safe_dump({node: {"ros__parameters": params}}, sort_keys=False))
         files[node] = path
     return files
 

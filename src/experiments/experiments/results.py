@@ -95,7 +95,9 @@ def write(doc: dict, path: Path) -> None:
     errors = validate(doc)
     if errors:
         raise ValueError("results.json does not match its schema:\n  " + "\n  ".join(errors))
-    path.write_text(json.dumps(doc, indent=2, sort_keys=False) + "\n")
+    from basesense_io.outputs import write_text
+
+    write_text(path, json.dumps(doc, indent=2, sort_keys=False) + "\n")
 
 
 def load(path: Path) -> dict:

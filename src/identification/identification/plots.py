@@ -5,6 +5,8 @@ from pathlib import Path
 
 import numpy as np
 
+from basesense_io.outputs import save_figure
+
 LABELS = ("Fx [N]", "Fy [N]", "Fz [N]", "Mx [N·m]", "My [N·m]", "Mz [N·m]")
 
 
@@ -38,7 +40,7 @@ def plot_mass_validation(validation: dict, path: str | Path, title: str = "") ->
         ax[1, col].set_xlabel("stop")
     fig.suptitle(title or "Mass parameters: measured vs predicted base moments (thesis Figs 4.2-4.3)")
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 
@@ -61,7 +63,7 @@ def plot_inertial_validation(validation: dict, path: str | Path, title: str = ""
     ax[2, 1].set_xlabel("time [s]")
     fig.suptitle(title or "Inertial parameters: filtered base wrench, measured vs predicted (thesis Fig 4.9)")
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 
@@ -76,15 +78,6 @@ def plot_trajectory(t, q, joint_names, path: str | Path, title: str = "") -> Non
     ax[-1].set_xlabel("time [s]")
     fig.suptitle(title)
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
-
-def _save(fig, path) -> None:
-    """The figure to ``path`` through :func:`basesense_io.outputs.atomic_output` (never half a PNG)."""
-    from pathlib import Path as _Path
-
-    from basesense_io.outputs import atomic_output
-
-    with atomic_output(path, "wb") as f:
-        fig.savefig(f, dpi=110, format=_Path(path).suffix.lstrip(".") or "png")
