@@ -30,8 +30,10 @@ Bag input (a rosbag2 directory, read with rosbags): sensor_msgs/JointState on
 stamp within ``--stamp-tolerance`` like the node (one row per paired wrench; ``time`` is the wrench
 stamp in s). Malformed messages are skipped and counted on stderr.
 
-Errors name what is wrong: a missing column, a non-numeric value (line and column), an unknown
-joint, a missing topic.
+Inputs are read by basesense_io (the same checks for every command): errors name the file, the
+place (line and column, topic) and what was expected. The output is refused if it is an input (any
+name: symlink, hard link), written to a temporary file and renamed; a missing folder is created.
+A bag whose recording was killed is pointed to ``basesense bag reindex``.
 """
 from __future__ import annotations
 

@@ -1,6 +1,7 @@
 """Samples for identification: the :class:`Dataset`, CSV files, rosbag2 bags, a :class:`SampleLog` for nodes.
 
-CSV convention (one row per sample, header line, unknown extra columns ignored):
+Files are read through basesense_io (:mod:`basesense_io.samples`, :mod:`basesense_io.bag`): the checks
+and the errors (:class:`basesense_io.InputError`) are those of every command. CSV convention (one row per sample, header line, unknown extra columns ignored):
 
 - ``time``: s;
 - per joint ``<joint>.position`` (rad), optionally ``<joint>.velocity`` (rad/s) and
