@@ -224,7 +224,9 @@ def write(result: dict, path, setup: ForceSetup = ForceSetup()) -> None:
         "setup": {"q0": list(setup.q0), "joint": setup.joint, "frame": setup.frame, "k_env": setup.k_env,
                   "b_env": setup.b_env, "control_period": setup.control_period},
         "gains": result["gains"], "rules": result["rules"], "sweeps": result["sweeps"]}}
-    with open(path, "w") as f:
+    from basesense_io.outputs import atomic_output
+
+    with atomic_output(path, "w") as f:
         f.write(HEADER)
         yaml.safe_dump(_plain(doc), f, sort_keys=False, default_flow_style=None, width=110)
 

@@ -217,13 +217,15 @@ def write(tuning: Tuning, out: Path) -> tuple[Path, Path]:
     both paths."""
     import yaml
 
+    from basesense_io.outputs import write_text
+
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     text = "\n".join(header(tuning)) + "\n" + yaml.safe_dump(params_tree(tuning), sort_keys=False,
                                                               default_flow_style=None, allow_unicode=True)
-    out.write_text(text)
+    write_text(out, text)
     record = out.with_name(out.name[:-5] + ".sweep.yaml" if out.name.endswith(".yaml") else out.name + ".sweep.yaml")
-    record.write_text(f"# Sweep record of {out.name} (not a params file).\n"
+    write_text(record, f"# Sweep record of {out.name} (not a params file).\n"
                       + yaml.safe_dump(sweep_tree(tuning), sort_keys=False, default_flow_style=None,
                                        allow_unicode=True))
     return out, record
