@@ -76,3 +76,33 @@ def test_reindex_refuses_existing_output_and_folders_without_mcap(tmp_path):
     mcap_bag(bag, n=2)
     with pytest.raises(InputError, match="already exists"):
         reindex(bag, tmp_path / "empty")
+
+
+def test_reindex_reads_a_compressed_mcap_of_another_writer(tmp_path):
+    """An MCAP written by the mcap library (as ros2 bag's storage plugin writes: zstd chunks with CRCs),
+    never finished: reindex keeps the whole chunks, rosbags reads the result."""
+    import io
+
+    from mcap.writer import CompressionType, Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    msgdef, _ = store.generate_msgdef("std_msgs/msg/Float64", ros_version=2)
+    buf = io.BytesIO()
+    writer = Writer(buf, chunk_size=512, compression=CompressionType.ZSTD)
+    writer.start(profile="ros2", library="test")
+    schema = writer.register_schema("std_msgs/msg/Float64", "ros2msg", msgdef.encode())
+    channel = writer.register_channel("/value", "cdr", schema, metadata={"offered_qos_profiles": ""})
+    Float64 = store.types["std_msgs/msg/Float64"]
+    for k in range(200):
+        data = store.serialize_cdr(Float64(data=float(k)), "std_msgs/msg/Float64")
+        writer.add_message(channel, log_time=10**9 + k * 10**7, data=data, publish_time=10**9 + k * 10**7)
+    unfinished = buf.getvalue()  # no finish(): the summary and footer never written
+    bag = tmp_path / "bag"
+    bag.mkdir()
+    (bag / "bag.mcap").write_bytes(unfinished)
+    result = reindex(bag, tmp_path / "rec")
+    assert not result.complete and 0 < result.messages < 200
+    with open_bag(tmp_path / "rec") as reader:
+        values = [msg.data for _, _, msg in messages(reader, reader.connections, tmp_path / "rec")]
+    assert values == [float(k) for k in range(result.messages)]  # a prefix, in order, none lost inside
