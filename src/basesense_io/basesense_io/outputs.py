@@ -17,6 +17,19 @@ from pathlib import Path
 from basesense_io.errors import InputError
 
 
+def _umask() -> int:
+    """The process umask, read without setting it (os.umask would change it for every thread meanwhile)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 def _identity(path: Path):
     try:
         st = path.stat()
@@ -67,9 +80,7 @@ def atomic_output(path: str | Path, mode: str = "w", **open_args):
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=f".tmp{path.suffix}")
     except OSError as err:
         raise InputError(path, "", f"cannot write here ({err.strerror})") from None
-    umask = os.umask(0)
-    os.umask(umask)
-    os.fchmod(fd, 0o666 & ~umask)  # as open() would create it
+    os.fchmod(fd, 0o666 & ~_umask())  # as open() would create it (mkstemp makes it 0600)
     try:
         with os.fdopen(fd, mode, **open_args) as f:
             yield f
