@@ -6,6 +6,7 @@
   <description>Seeded, scriptable sensor and command faults (spike, offset, drift, stuck, dropout, NaN, out of range, noise, stale and duplicate stamps, stray commands, killed nodes) between a WrenchStamped source and its readers, to test a set-up's safety</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>basesense_io</exec_depend>
   <exec_depend>basesense_ros</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

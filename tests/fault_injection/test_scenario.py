@@ -78,7 +78,7 @@ def test_file_errors_name_the_file(tmp_path):
         load_scenario(tmp_path / "missing.yaml")
     bad = tmp_path / "bad.yaml"
     bad.write_text("faults: [\n")
-    with pytest.raises(ScenarioError, match=f"{bad}: not valid YAML"):
+    with pytest.raises(ScenarioError, match=f"{bad}: line 2, column 1: not valid YAML"):
         load_scenario(bad)
     empty = tmp_path / "empty.yaml"
     empty.write_text("")

@@ -9,10 +9,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from rosbags.rosbag2 import Reader
-from rosbags.typesys import Stores, get_typestore
+from basesense_io.bag import jazzy_typestore, messages, open_bag
 
-TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+TYPESTORE = jazzy_typestore()
 
 
 @dataclass
@@ -68,7 +67,7 @@ def read(bag: Path | str, topics: list[str] | None = None) -> dict[str, Series]:
     """Every (or the named) topic of ``bag`` as a Series; ValueError naming a topic that is absent."""
     out: dict[str, Series] = {}
     rows: dict[str, dict[str, list]] = {}
-    with Reader(Path(bag)) as reader:
+    with open_bag(bag) as reader:
         available = {c.topic: c for c in reader.connections}
         wanted = [t if t in available else "/" + t.lstrip("/") for t in topics] if topics is not None \
             else list(available)
@@ -79,8 +78,7 @@ def read(bag: Path | str, topics: list[str] | None = None) -> dict[str, Series]:
         for conn in connections:
             out[conn.topic] = Series(conn.topic, conn.msgtype)
             rows[conn.topic] = {"time": []}
-        for conn, received, raw in reader.messages(connections=connections):
-            msg = TYPESTORE.deserialize_cdr(raw, conn.msgtype)
+        for conn, received, msg in messages(reader, connections, bag, TYPESTORE):
             series = out[conn.topic]
             if conn.msgtype == "sensor_msgs/msg/JointState" and not series.names:
                 series.names = list(msg.name)

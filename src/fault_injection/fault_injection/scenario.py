@@ -45,7 +45,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
 
 AXES = ("force.x", "force.y", "force.z", "torque.x", "torque.y", "torque.z")
 #: classes acting on the wrench values of named axes
@@ -263,17 +262,14 @@ def scenario_from_dict(data: Any, source: str = "<scenario>") -> Scenario:
 
 def load_scenario(path: Path | str) -> Scenario:
     """Read a scenario YAML file (:func:`scenario_from_dict`); every error names the file."""
+    from basesense_io import InputError
+    from basesense_io.yamldoc import load_yaml
+
     path = Path(path)
+    if not path.exists():
+        raise ScenarioError(f"scenario file {str(path)!r} not found")
     try:
-        text = path.read_text()
-    except FileNotFoundError:
-        raise ScenarioError(f"scenario file {str(path)!r} not found") from None
-    except OSError as err:
-        raise ScenarioError(f"scenario file {str(path)!r} cannot be read: {err}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-        raise ScenarioError(f"{path}: not valid YAML{at}: {getattr(err, 'problem', None) or err}") from None
+        data = load_yaml(path, "scenario file")  # text and syntax checked, with line and column
+    except InputError as err:
+        raise ScenarioError(str(err)) from None
     return scenario_from_dict(data if data is not None else {}, str(path))
