@@ -163,7 +163,7 @@ def run(args: argparse.Namespace) -> int:
     from basesense_io.outputs import atomic_output, check_outputs
     from ft_estimator import EstimatorConfig, FilterConfig, TorqueEstimator, load_parameters
 
-    check_outputs({"--output": args.output}, [args.input, args.params, args.urdf])
+    check_outputs({"--output": args.output}, [args.input, args.params, args.urdf if args.urdf.endswith(".urdf") else None])
     try:
         model = ArmModel.from_urdf(urdf_path(args.urdf), args.sensor_frame)
     except (FileNotFoundError, ValueError) as err:

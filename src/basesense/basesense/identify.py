@@ -147,7 +147,8 @@ def _errors(fn):
         from identification.pipeline import OptionError, StrictError, summary
 
         try:
-            inputs = [args.input, args.validate, args.calibration, args.urdf, getattr(args, "static", None),
+            inputs = [args.input, args.validate, args.calibration, args.urdf if args.urdf.endswith(".urdf") else None,
+                      getattr(args, "static", None),
                       getattr(args, "validate_static", None)]
             check_outputs({"--output": args.output, "--plot": args.plot, "--report": args.report}, inputs)
             return fn(args)
