@@ -175,6 +175,29 @@ class ArmModel:
         self.data = self.model.createData()
         self.floating_data = self.floating.createData()
 
+    def set_payload(self, mass: float, com=(0.0, 0.0, 0.0), frame: str = "tool0") -> None:
+        """The load held by the body carrying ``frame`` as a point mass ``mass`` (kg) at ``com`` (m,
+        ``frame`` axes), in both models; it replaces the previous call's load (0 kg: none). The
+        inertias before the first call are kept, so identified parameters must be applied before it."""
+        if not (np.isfinite(mass) and mass >= 0.0):
+            raise ValueError(f"payload mass must be a finite value >= 0 kg, got {mass}")
+        com = np.asarray(com, dtype=float).reshape(3)
+        if not np.all(np.isfinite(com)):
+            raise ValueError(f"payload com must be three finite values (m), got {com.tolist()}")
+        if not self.model.existFrame(frame):
+            raise ValueError(f"payload frame '{frame}' is not a frame of {self.source}")
+        if getattr(self, "_unloaded", None) is None:
+            self._unloaded = ([pin.Inertia(i) for i in self.model.inertias],
+                              [pin.Inertia(i) for i in self.floating.inertias])
+        for model, saved in zip((self.model, self.floating), self._unloaded):
+            for k, inertia in enumerate(saved):
+                model.inertias[k] = pin.Inertia(inertia)
+        if mass > 0.0:
+            self.add_point_mass(frame, mass, com)
+        else:
+            self.data = self.model.createData()
+            self.floating_data = self.floating.createData()
+
     # ---------------------------------------------------------------- kinematics
     def _sensor_inverse(self) -> pin.SE3:
         # valid after any forward kinematics of self.data (the sensor does not move with q)

@@ -80,7 +80,9 @@ class TrackingExperiment:
         variant = dict(self.laws[controller])
         sim = merge(load_params(root / "config" / f"{robot}.yaml", "arm_sim"),
                     {"mode": "lockstep", "autostart": False, "seed": seed, **self.sim, **variant.pop("arm_sim", {})})
-        est = merge({"robot": robot}, self.estimator)
+        accepted = accepted_payload(root / variant.pop("payload_file")) if "payload_file" in variant else {}
+        est = merge({"robot": robot}, {**self.estimator, **accepted})
+        variant.update(accepted)
         section = variant.pop("gains_section", "joint_controller")
         ctrl = merge(load_params(root / self.gains_file, section), {**self.trajectory, **variant})
         return RunPlan(controller, self.duration, {"arm_sim": sim, "ft_estimator": est, "joint_controller": ctrl})
@@ -223,6 +225,21 @@ class TorqueExperiment(TrackingExperiment):
                                "estimator": self.estimator}}
 
 
+def accepted_payload(path: Path) -> dict:
+    """The payload parameters (basesense_ros.payload) of an estimated payload file (``payload:`` mass, com,
+    frame; written by ``python -m experiments.payload_estimation``), as the payload node's
+    ``~/accept_payload`` sets them on ft_estimator and joint_controller."""
+    import yaml
+
+    try:
+        p = yaml.safe_load(path.read_text())["payload"]
+        return {"payload.mass": float(p["mass"]), "payload.com": [float(x) for x in p["com"]],
+                "payload.frame": str(p["frame"])}
+    except (OSError, KeyError, TypeError, ValueError, yaml.YAMLError) as exc:
+        raise ValueError(f"{path}: a payload file with payload.mass, payload.com (3 values) and payload.frame "
+                         f"expected ({type(exc).__name__}: {exc})") from None
+
+
 DEG = np.pi / 180.0
 PUMA_GAINS = "config/controllers/puma550_table2_1.yaml"
 TITAN_GAINS = "config/controllers/titan2_table2_3.yaml"
@@ -266,6 +283,8 @@ def _titan_triangle(amplitude_deg: float, table: str, pi: tuple, torque: tuple) 
 
 
 PAYLOAD = {"arm_sim": {"payload.attached": True}}
+# the payload as estimated from the base wrench at rest and accepted (experiment payload-estimation writes it)
+PAYLOAD_FILE = "config/payloads/titan2.yaml"
 PAYLOAD_HOLD = 10.0  # s at rest before the payload sine (titan-payload): the loops take the load up
 PUMA_CIRCLE_GAINS = "config/controllers/puma550_circle.yaml"
 TITAN_CIRCLE_GAINS = "config/controllers/titan2_circle.yaml"
@@ -354,9 +373,12 @@ CATALOG: dict[str, TrackingExperiment] = {
                         "(measured over the 20 s of motion), PI vs P + base-sensor torque loop (and PD + "
                         "base-sensor torque loop, torque_pd), against the same runs without payload (thesis "
                         "Fig 2.23)",
-            robot="titan2", controllers=[*TITAN_CONTROLLERS, *(f"{c}_payload" for c in TITAN_CONTROLLERS)],
+            robot="titan2", controllers=[*TITAN_CONTROLLERS, *(f"{c}_payload" for c in TITAN_CONTROLLERS),
+                                         *(f"{c}_payload_accepted" for c in TITAN_CONTROLLERS)],
             gains_file=TITAN_GAINS, sim=_sim("table2_3"),
-            laws={**TITAN_LAWS, **{f"{c}_payload": {**TITAN_LAWS[c], **PAYLOAD} for c in TITAN_CONTROLLERS}},
+            laws={**TITAN_LAWS, **{f"{c}_payload": {**TITAN_LAWS[c], **PAYLOAD} for c in TITAN_CONTROLLERS},
+                  **{f"{c}_payload_accepted": {**TITAN_LAWS[c], **PAYLOAD, "payload_file": PAYLOAD_FILE}
+                     for c in TITAN_CONTROLLERS}},
             trajectory={"trajectory.type": "sine", "trajectory.joints": ["joint_3"],
                         "trajectory.amplitude": [1.0 * DEG], "trajectory.frequency": [0.1],
                         "trajectory.speed": [0.0], "trajectory.start_time": PAYLOAD_HOLD},

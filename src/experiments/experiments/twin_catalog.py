@@ -55,7 +55,15 @@ def offline(name: str, controller: str, duration: float | None = None, gains_fil
     sim_ = ArmSimulator(cfg)
     base = sim_.reset(cfg.initial_positions).position  # the node's trajectory starts at the first sample
     traj = build(trajectory_spec(values), base, names, model)
-    rec = twin.run(sim_, model, ArmController(joint_configs(values, model)), traj,
+    controller = ArmController(joint_configs(values, model))  # the defaults of the unloaded model, as the node's
+    if values["payload.mass"] > 0:  # an accepted payload: the nodes' model with it (basesense_ros.payload)
+        from arm_description import urdf_path
+        from arm_description.model import ArmModel
+        from basesense_ros.payload import apply_payload
+
+        model = ArmModel.from_urdf(urdf_path(values["robot"]))
+        apply_payload(model, values)
+    rec = twin.run(sim_, model, controller, traj,
                       duration or exp.duration, gravity_ff=bool(values["gravity_feedforward"]),
                       retare_after=float(plan.params["ft_estimator"].get("retare_after", 0.0)))
     out = {"wall_s": time.time() - t0, "cpu_s": time.process_time() - c0, "samples": int(rec.t.size)}

@@ -39,6 +39,7 @@ from arm_description.model import SENSOR_FRAME, ArmModel
 from basesense_ros import messages as m
 from basesense_ros.param_spec import Param
 from basesense_ros.params import ParamSet
+from basesense_ros.payload import apply_payload, changed as payload_changed, payload_params
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
 from basesense_ros.stamp_join import StampJoin
@@ -82,6 +83,7 @@ def base_params() -> list[Param]:
               unit="s", read_only=True),
         Param("parameters_file", "", "identified parameter YAML (sensor offset/calibration, link "
               "inertias); empty: URDF values, ideal sensor", read_only=True),
+        *payload_params(),  # the accepted payload: in the gravity removal (basesense_ros.payload)
     ]
 
 
@@ -131,6 +133,7 @@ class FtEstimatorNode(Node):
         if self.params["parameters_file"]:
             parameters = load_parameters(self.params["parameters_file"])
         self.estimator = TorqueEstimator(self.model, estimator_config(self.params.values), parameters=parameters)
+        apply_payload(self.model, self.params.values)  # after the identified parameters
         cfg = self.estimator.config
         self.join = StampJoin((WRENCH, JOINT_STATES), int(round(cfg.stamp_tolerance * 1e9)))
         self.malformed = {JOINT_STATES: 0, WRENCH: 0}
@@ -164,6 +167,8 @@ class FtEstimatorNode(Node):
             return
         config = estimator_config({**self.params.values, **changes})
         config.validate(self.joint_names)  # ValueError -> the reason the change is refused
+        if payload_changed(changes):
+            apply_payload(self.model, {**self.params.values, **changes})
         self.estimator.configure(mode=config.mode, remove_gravity=config.remove_gravity, filter=config.filter,
                                  use_measured_velocity=config.use_measured_velocity,
                                  stamp_tolerance=config.stamp_tolerance)

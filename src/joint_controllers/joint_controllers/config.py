@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from basesense_ros.param_spec import Param, flatten
+from basesense_ros.payload import payload_params
 from joint_controllers import laws, outer_loop
 from joint_controllers.laws import GAIN_RANGES, Gains, JointConfig
 from joint_controllers.trajectories import TYPES, TrajectorySpec
@@ -70,6 +71,7 @@ def base_params() -> list[Param]:
               "stamped at or after it has arrived (one naming no joints just marks how far the stream has "
               "come), so a sender that streams ahead is followed the same way whatever the machine load; "
               "if the sender stops, so does the loop"),
+        *payload_params(),  # the accepted payload: in the gravity feed-forward (basesense_ros.payload)
     ]
 
 

@@ -68,6 +68,7 @@ from arm_description.model import ArmModel
 from basesense_ros import messages as m
 from basesense_ros.lockstep import Lockstep
 from basesense_ros.params import ParamSet
+from basesense_ros.payload import apply_payload, changed as payload_changed
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
 from joint_controllers.config import base_params, joint_configs, robot_params, trajectory_spec
@@ -87,6 +88,7 @@ class JointControllerNode(Node):
         self.params = ParamSet(self, base_params(), self._on_change)
         self.model = ArmModel.from_urdf(urdf_path(self.params["robot"]))
         self.params.add(robot_params(self.model, self.params["control_period"], self.params["command_delay"]))
+        apply_payload(self.model, self.params.values)  # the accepted payload, in the gravity feed-forward
         self.names = self.model.joint_names
         self.order = list(self.params["joint_order"])
         self.to_order = np.array([self.names.index(n) for n in self.order])
@@ -138,6 +140,8 @@ class JointControllerNode(Node):
                 trajectory = build(spec, base, self.names, self.model)  # ValueError with the reason
             elif spec.type != "circle":  # no start configuration yet: check the spec on a probe
                 build(spec, np.zeros(len(self.names)), self.names, self.model)
+        if payload_changed(changes):
+            apply_payload(self.model, values)  # ValueError with the reason
         for i, c in enumerate(configs):
             self.controller.configure(i, c)
         self.spec, self.trajectory = spec, trajectory
