@@ -8,10 +8,12 @@
   <license>Apache-2.0</license>
   <exec_depend>arm_description</exec_depend>
   <exec_depend>basesense_ros</exec_depend>
+  <exec_depend>ft_estimator</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

@@ -14,5 +14,6 @@ setup(
     install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'rosbags', 'matplotlib', 'pin', 'cvxpy'],
     zip_safe=True,
     license="Apache-2.0",
-    entry_points={"console_scripts": ["identification = identification.node:main"]},
+    entry_points={"console_scripts": ["identification = identification.node:main",
+                                        "payload_estimator = identification.payload_node:main"]},
 )

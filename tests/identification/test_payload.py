@@ -160,3 +160,41 @@ def test_accepted_payload_enters_the_gravity_torque_and_replaces_the_last():
     assert np.allclose(model.gravity_torque(q), base.gravity_torque(q), atol=1e-9)
     with pytest.raises(ValueError, match="frame"):
         apply_payload(model, {**values, "payload.frame": "nowhere"})
+
+
+def test_rest_payload_stream():
+    """RestPayload (the payload node's library side): reference at rest, the loaded arm's stops, the estimate."""
+    from identification.payload import RestPayload
+
+    base, heavy, (m, com, _) = loaded("puma550")
+    rng = np.random.default_rng(11)
+    z = np.zeros(base.nq)
+    live = RestPayload(base, rest_time=0.5)
+    T, t = 0.008, 0.0
+    q_a = poses(base, 1, seed=12)[0]
+    for k in range(100):  # unloaded at rest: the reference
+        t = k * T
+        live.add(t, q_a, base.base_wrench(q_a, z, z) + OFFSET + rng.normal(0, 1, 6) * NOISE)
+    assert live.estimate() is None and live.capture_reference() is not None
+    for q in poses(base, 3, seed=13):  # loaded, at rest at three poses (1 s each), moving in between
+        for k in range(20):
+            t += T
+            assert not live.add(t, q * k / 20, heavy.base_wrench(q * k / 20, z, z) + OFFSET)
+        for k in range(125):
+            t += T
+            live.add(t, q, heavy.base_wrench(q, z, z) + OFFSET + rng.normal(0, 1, 6) * NOISE)
+    assert len(live.stops) == 3
+    # the load arriving while the arm stays still: no stop from the windows across the change
+    other = RestPayload(base, rest_time=0.5)
+    for k in range(100):
+        other.add(k * T, q_a, base.base_wrench(q_a, z, z) + rng.normal(0, 1, 6) * NOISE)
+    other.capture_reference()
+    for k in range(100, 350):  # 1.2 s still and unloaded after the reference, then the load arrives
+        model = base if k < 250 else heavy
+        other.add(k * T, q_a, model.base_wrench(q_a, z, z) + rng.normal(0, 1, 6) * NOISE)
+    assert len(other.stops) == 2  # unloaded still, then loaded: the unloaded one shows no load
+    assert abs(other.estimate().mass - m) / m < 0.01
+    est = live.estimate()
+    assert abs(est.mass - m) / m < 0.01 and np.linalg.norm(est.com - com) < 0.005
+    live.reset()
+    assert live.reference is None and live.estimate() is None

@@ -96,6 +96,7 @@ class ArmWorld:
         self.client = pb.connect(pb.DIRECT)
         # The twin lives in a world of its own that is never stepped: it only answers inverse dynamics.
         self.twin_client = pb.connect(pb.DIRECT)
+        self._gravity = gravity
         for client in (self.client, self.twin_client):
             pb.setGravity(0, 0, -gravity, physicsClientId=client)
         # Residual threshold 0 runs every solver iteration: the stiction motors then hold a joint
@@ -142,7 +143,12 @@ class ArmWorld:
         change needs a fresh body rather than changeDynamics.
         """
         if self.twin is not None:
-            pb.removeBody(self.twin, physicsClientId=self.twin_client)
+            # a world of its own again: removeBody leaves PyBullet's inverse-dynamics cache (keyed by the
+            # body's address) behind, and a new body built where the old one was is answered with the old
+            # masses (seen: a payload attached after a garbage collection ignored); a new server has none
+            pb.disconnect(self.twin_client)
+            self.twin_client = pb.connect(pb.DIRECT)
+            pb.setGravity(0, 0, -self._gravity, physicsClientId=self.twin_client)
         root = ET.fromstring(ET.tostring(self._twin_root))
         link = next(lk for lk in root.findall("link") if lk.get("name") == self._payload_name)
         link.find("inertial/mass").set("value", repr(self.payload_urdf_mass + payload))

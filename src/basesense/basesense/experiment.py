@@ -241,6 +241,8 @@ def run_experiment(name: str, robot: str | None, controllers: list[str] | None, 
         raise CommandError(f"experiment {name} is set up for {exp.robot} (its gains were tuned on it); "
                            f"for {robot} run one of: "
                            f"{', '.join(n for n, e in CATALOG.items() if e.robot == robot)}")
+    if not hasattr(exp, "plan") and (duration is not None or controllers):
+        raise CommandError(f"experiment {name} runs offline as a whole: no --duration or --controller")
     if duration is not None:
         if not duration > 0:
             raise CommandError(f"--duration must be > 0 s, got {duration}")
@@ -254,6 +256,9 @@ def run_experiment(name: str, robot: str | None, controllers: list[str] | None, 
     if unknown:
         raise CommandError(f"experiment {name} has no controller {unknown}; it has {exp.controllers}")
     print(f"[experiment] {name}: {exp.description}\n[experiment] writing {run_dir}", file=sys.stderr)
+    if not hasattr(exp, "plan"):  # an offline experiment (experiments.payload_estimation.OfflineExperiment)
+        doc = exp.run(run_dir, seed, config_root())
+        return _write(doc, exp, name, robot, seed, started, run_dir)
     runs = {}
     for ctrl in chosen:
         plan = exp.plan(ctrl, robot or exp.robot, seed, config_root())
@@ -265,6 +270,11 @@ def run_experiment(name: str, robot: str | None, controllers: list[str] | None, 
         if got != needed:
             raise CommandError(f"{name}/{ctrl}: the analysis has {got} samples, {needed} expected "
                                f"({exp.duration:g} s of sim time); see the bag in {run_dir}")
+    return _write(doc, exp, name, robot, seed, started, run_dir)
+
+
+def _write(doc: dict, exp, name: str, robot: str | None, seed: int, started: float, run_dir: Path) -> Path:
+    """Add the run's fields to the experiment's ``doc`` and write results.json; the run folder."""
     doc.update(schema=results.SCHEMA, experiment=name, description=exp.description, robot=robot or exp.robot,
                seed=seed, code_version=results.code_version(config_root()),
                started=datetime.now(timezone.utc).isoformat(timespec="seconds"),

@@ -19,6 +19,7 @@ from experiments.tuning import EXPERIMENTS as TUNING
 
 from . import metrics, plots
 from .force_catalog import FORCE_EXPERIMENTS
+from .payload_estimation import EXPERIMENT as PAYLOAD_ESTIMATION
 from .plan import RunPlan, load_params, merge
 from .series import read
 
@@ -402,3 +403,4 @@ CATALOG: dict[str, TrackingExperiment] = {
 }
 
 CATALOG.update({e.name: e for e in FORCE_EXPERIMENTS})
+CATALOG[PAYLOAD_ESTIMATION.name] = PAYLOAD_ESTIMATION  # offline (experiments.payload_estimation)

@@ -18,8 +18,9 @@ with G_n, H_n the last body's columns of the base-wrench regressors. Two estimat
 - :func:`estimate_motion` (in motion): all 10 parameters (or the 4 of mass) from a stream of samples,
   the arm's own wrench removed with its known (URDF or identified) parameters, both sides filtered
   by the double filter of eqs 4.25-4.27 (:class:`identification.filters.DoubleFilter`: no
-  acceleration needed, only the joint velocities, e.g. joint_states' or
-  :mod:`ft_estimator.differentiation`'s).
+  acceleration needed, only the joint velocities); from encoder positions the velocities are
+  :mod:`ft_estimator.differentiation`'s state-variable filter, positions and wrench filtered alike
+  (:func:`smoothed`).
 
 The reference (the unloaded wrench) cancels the sensor offset and most of the model error:
 :func:`wrench_change` takes it measured at rest before the grasp (at the same poses, or at others,
@@ -173,21 +174,49 @@ def estimate_static(model, Q, dW, frame: str = "tool0", com_prior=(0.0, 0.0, 0.0
     return PayloadEstimate(m, com, frame, None, observed, Q.shape[0], np.sqrt(np.mean(res**2, axis=0)))
 
 
+def smoothed(t, Q, W, cutoff: float = 5.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Positions, velocities and wrenches through the same state-variable filter of
+    :mod:`ft_estimator.differentiation` (``svf``, ``cutoff`` Hz, critically damped): (Q_f, QD_f, W_f).
+
+    The velocity of encoder positions needs a filter (a Titan II resolver count over 7 ms is 0.2 rad/s),
+    and a filter delays: filtering the positions and the wrench by the same H(s) keeps them consistent
+    (the wrench of the delayed motion is the delayed wrench up to the regressor's curvature), where a
+    filtered velocity next to raw positions and wrenches is off by the delay (about 2 zeta / wn)."""
+    from ft_estimator.differentiation import FilterConfig, svf_run
+
+    config = FilterConfig(cutoff=cutoff)
+    wn = 2.0 * np.pi * cutoff
+    t = np.asarray(t, float)
+
+    def lowpass(X):
+        V, A = svf_run(config, t, np.asarray(X, float).T)
+        return (np.asarray(X, float).T - (A + 2.0 * config.damping * wn * V) / wn**2).T, V.T
+
+    Qf, QD = lowpass(Q)
+    Wf, _ = lowpass(W)
+    return Qf, QD, Wf
+
+
 def estimate_motion(model, t, Q, QD, W, offset=None, frame: str = "tool0", inertia: bool = True,
-                    bandwidth: float = 2 * np.pi * 5.0, sampling: str = "zoh", sigma=None,
-                    skip: float = 0.5) -> PayloadEstimate:
+                    bandwidth: float = 2 * np.pi * 5.0, sampling: str = "point", sigma=None,
+                    skip: float = 1.0, cutoff: float = 5.0) -> PayloadEstimate:
     """Mass, COM and (``inertia``) the rotational inertia of the load from samples in motion.
 
     ``t`` (N,) s at a constant period, ``Q``/``QD`` (N, n) rad, rad/s, ``W`` (N, 6) the loaded readings,
-    ``offset`` (6,) the sensor offset (:func:`sensor_offset`, default 0). The arm's own wrench is
-    ``model``'s (its current, unloaded parameters); ``bandwidth`` (rad/s) is the l = d of the double
-    filter (eq 4.25, ``sampling`` as in :class:`~identification.filters.DoubleFilter`); the first
-    ``skip`` s of filtered samples (the filters' start) are left out of the fit."""
+    ``offset`` (6,) the sensor offset (:func:`sensor_offset`, default 0). ``QD`` None (encoder data):
+    Q and W are first filtered alike and QD is the filter's (:func:`smoothed`, ``cutoff`` Hz). The arm's
+    own wrench is ``model``'s (its current, unloaded parameters); ``bandwidth`` (rad/s) is the l = d of
+    the double filter (eq 4.25, ``sampling`` as in :class:`~identification.filters.DoubleFilter`); the
+    first ``skip`` s of filtered samples (the filters' start) are left out of the fit."""
     reg = PayloadRegressor(model, frame)
     n = model.nq
     Q, W = _check(Q, W, n, "payload samples")
-    QD = np.asarray(QD, float).reshape(Q.shape)
     t = np.asarray(t, float).reshape(-1)
+    if t.size != Q.shape[0]:
+        raise PayloadError(f"{t.size} times for {Q.shape[0]} samples")
+    if QD is None:
+        Q, QD, W = smoothed(t, Q, W, cutoff)
+    QD = np.asarray(QD, float).reshape(Q.shape)
     if t.size != Q.shape[0] or t.size < 10:
         raise PayloadError(f"at least 10 samples with their times expected, got {t.size} times for {Q.shape[0]} samples")
     dt = np.diff(t)
@@ -216,3 +245,96 @@ def estimate_motion(model, t, Q, QD, W, offset=None, frame: str = "tool0", inert
     res = (b - A @ x).reshape(-1, 6) / w
     return PayloadEstimate(m, com, frame, I if inertia else None, 3, A.shape[0] // 6,
                            np.sqrt(np.mean(res**2, axis=0)))
+
+
+#: a rest window's readings stay within this many sensor sigmas of their mean (else the wrench changed)
+STEADY = 6.0
+
+
+class RestPayload:
+    """The at-rest payload estimate of a stream of samples (the payload node's library side, no ROS).
+
+    Feed every sample to :meth:`add` (time s, positions rad, wrench N, N·m). The last ``rest_time`` s
+    of samples are a *rest window* when every joint stays within ``tolerance`` rad and every reading within
+    :data:`STEADY` sensor sigmas (``sigma``) of the window's mean. :meth:`capture_reference`
+    takes the current window's mean as the unloaded reference (the arm at rest before the grasp);
+    afterwards every rest window is a stop: a new stop when the pose differs from the last one by more
+    than ``tolerance`` (rad) or its mean wrench by more than :data:`STEADY` sigmas (the load arrived),
+    otherwise the last stop's average grows. :meth:`estimate` is :func:`estimate_static` over the stops
+    of the loaded arm (one row each; a stop whose force differs from the reference by less than STEADY
+    sigmas shows no load and is left out), the reference corrected by the model for the pose change
+    (:func:`wrench_change`)."""
+
+    def __init__(self, model, frame: str = "tool0", rest_time: float = 0.5, tolerance: float = 2e-3,
+                 com_prior=(0.0, 0.0, 0.0), sigma=None):
+        PayloadRegressor(model, frame)  # checks the frame
+        self.model, self.frame, self.rest_time, self.tolerance = model, frame, float(rest_time), float(tolerance)
+        self.com_prior, self.sigma = tuple(float(x) for x in com_prior), sigma
+        self.noise = 1.0 / _weights(sigma)
+        self.window: list[tuple[float, np.ndarray, np.ndarray]] = []
+        self.reference: tuple[np.ndarray, np.ndarray] | None = None
+        self.stops: list[list] = []  # [sum q, sum w, count]
+
+    def reset(self) -> None:
+        """Forget everything (time went back): no window, no reference, no stops."""
+        self.window.clear()
+        self.reference = None
+        self.stops.clear()
+
+    def add(self, t: float, q, w) -> bool:
+        """One sample; True when it completed a rest window (then a stop of the loaded arm was updated,
+        if a reference is set)."""
+        q, w = np.asarray(q, float), np.asarray(w, float)
+        self.window.append((float(t), q, w))
+        while len(self.window) > 1 and self.window[1][0] <= t - self.rest_time:
+            self.window.pop(0)  # keep the one sample at or before t - rest_time: the window spans rest_time
+        rest = self.at_rest()
+        if rest is None or self.reference is None:
+            return rest is not None
+        q_mean, w_mean = rest
+        last = self.stops[-1] if self.stops else None
+        if last is not None and np.max(np.abs(last[0] / last[2] - q_mean)) <= self.tolerance \
+                and np.all(np.abs(last[1] / last[2] - w_mean) <= STEADY * self.noise):
+            stop = self.stops[-1]
+            stop[0] = stop[0] + q
+            stop[1] = stop[1] + w
+            stop[2] += 1
+        else:
+            n = len(self.window)
+            self.stops.append([q_mean * n, w_mean * n, n])
+        return True
+
+    def at_rest(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """(mean q, mean w) of the current window if it spans ``rest_time`` at rest, else None."""
+        if len(self.window) < 2 or self.window[-1][0] - self.window[0][0] < self.rest_time:
+            return None
+        Q = np.array([s[1] for s in self.window])
+        if np.max(np.ptp(Q, axis=0)) > self.tolerance:
+            return None
+        W = np.array([s[2] for s in self.window])
+        w_mean = W.mean(axis=0)
+        # a steady wrench too: a window across the grasp (the arm still, the load arriving) is no stop
+        if np.any(np.abs(W - w_mean) > STEADY * self.noise):
+            return None
+        return Q.mean(axis=0), w_mean
+
+    def capture_reference(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """Take the current rest window as the unloaded reference (stops restart); None if not at rest."""
+        rest = self.at_rest()
+        if rest is not None:
+            self.reference = rest
+            self.stops.clear()
+            self.window.clear()  # the loaded arm's stops are made of samples after this one
+        return rest
+
+    def estimate(self) -> PayloadEstimate | None:
+        """The payload from the stops since the reference (None without a reference or a stop)."""
+        if self.reference is None or not self.stops:
+            return None
+        Q = np.array([s[0] / s[2] for s in self.stops])
+        W = np.array([s[1] / s[2] for s in self.stops])
+        dW = wrench_change(self.model, Q, W, self.reference[0][None], self.reference[1][None])
+        loaded = np.linalg.norm(dW[:, :3], axis=1) > STEADY * np.linalg.norm(self.noise[:3])
+        if not loaded.any():
+            return None
+        return estimate_static(self.model, Q[loaded], dW[loaded], self.frame, self.com_prior, self.sigma)
