@@ -40,7 +40,7 @@ RUNS = {
     **{("table2_1_1ms", c): ("puma-fine-triangle", c, None, "config/controllers/puma550_table2_1_1ms.yaml",
                              {"control_period": 0.001}) for c in ("pd", "pid", "torque")},
     **{("titan-payload", c): ("titan-payload", c, None, None, None)
-       for c in (*TITAN, *(f"{c}_payload" for c in TITAN))},
+       for c in (*TITAN, *(f"{c}_payload" for c in TITAN), *(f"{c}_payload_accepted" for c in TITAN))},
     **{("titan-triangle-1.5", c): ("titan-triangle-1.5", c, None, None, None) for c in TITAN},
     **{("titan-triangle-0.5", c): ("titan-triangle-0.5", c, None, None, None) for c in TITAN},
     **{("puma-fine-triangle", c): ("puma-fine-triangle", c, None, None, None) for c in ("pd", "pid", "torque")},
@@ -151,6 +151,13 @@ MEASURED_TITAN = {  # deg RMS, committed gains (offline twins: bit-identical to 
 }
 
 
+# titan-payload with the payload estimated from the base wrench at rest (experiment payload-estimation:
+# 21.410002 kg, COM within 0.2 mm of tool0's origin; config/payloads/titan2.yaml) and accepted into the
+# controller's gravity feed-forward (payload.* parameters), everything else as the *_payload runs
+MEASURED_TITAN_ACCEPTED = {"pi_payload_accepted": 1.200, "torque_payload_accepted": 0.7093,
+                           "torque_pd_payload_accepted": 0.07246}
+
+
 MEASURED_TITAN_CIRCLE = {"pi": 11.80, "torque": 14.63, "torque_pd": 3.360}  # mm radial RMS, first 120 s
 
 
@@ -208,3 +215,20 @@ def test_titan_circle(measured):
     assert improvement(m["pi"], m["torque"]) > -35.0  # measured -24.0 %
     assert get(measured, "titan-circle", "torque_pd")["radial_max_error"] < \
         get(measured, "titan-circle", "pi")["radial_max_error"]  # 11.0 vs 31.8 mm
+
+
+def test_titan_payload_accepted(measured):
+    m = {c: get(measured, "titan-payload", c)["rms_error"]
+         for c in (*TITAN, *(f"{c}_payload" for c in TITAN), *MEASURED_TITAN_ACCEPTED)}
+    for c, v in MEASURED_TITAN_ACCEPTED.items():
+        assert within(m[c], v, 0.2), (c, m[c])
+    # the thesis' Fig 2.23 claim for P + base sensor: with the payload estimated and accepted the loaded
+    # RMS is within 1.2x the unloaded run: met (measured 1.04x; 1.42x without the payload accepted)
+    assert m["torque_payload_accepted"] <= 1.2 * m["torque"]
+    # torque_pd: 4.8x -> 1.9x. SHORTFALL of 1.2x: the load triples joint 3's inertia (M33 18.9 -> 57.9
+    # kg·m² at the start pose) and the PD outer loop and K_int were tuned on the unloaded arm; the
+    # gravity feed-forward, what accepting the payload changes, is right (the same run with the true
+    # payload: 0.0643 deg, 1.68x)
+    assert m["torque_pd_payload_accepted"] < 0.5 * m["torque_pd_payload"]
+    # PI gains too, less: 1.84x -> 1.60x (its integrator no longer has to take the load up)
+    assert m["pi_payload_accepted"] < m["pi_payload"]

@@ -45,8 +45,9 @@ def run_section(run: Path, relative_to: Path) -> str:
         for name in ctrl["metrics"]:
             if name not in metric_names:
                 metric_names.append(name)
-    header = "| controller | " + " | ".join(
-        f"{m} [{next(iter(doc['controllers'].values()))['metrics'][m]['unit']}]" for m in metric_names) + " |"
+    unit = {m: next(c["metrics"][m]["unit"] for c in doc["controllers"].values() if m in c["metrics"])
+            for m in metric_names}  # from the first controller that has the metric
+    header = "| controller | " + " | ".join(f"{m} [{unit[m]}]" for m in metric_names) + " |"
     lines += [header, "|" + "---|" * (len(metric_names) + 1)]
     for name, ctrl in doc["controllers"].items():
         cells = []

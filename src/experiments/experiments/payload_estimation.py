@@ -12,8 +12,9 @@ Cases (each a "controller" entry of results.json, its errors as metrics):
   torque (:func:`experiments.ident_sim.track`, full physics, friction), 12 s; its own wrench from the
   URDF, the sensor offset from 1 s unloaded at rest; :func:`estimate_motion` from the encoder
   positions (velocities from ft_estimator's state-variable filter, positions and wrench filtered alike).
-- ``<robot>_random_loads``: 20 random loads (mass, COM off the flange, inertia) on the model with the
-  noise: the worst error at rest (6 poses) and in motion.
+- ``<robot>_random_loads``: 20 random point-mass loads (0.2-1.5 times the load above, COM up to 10 cm
+  off the flange) on the model, a random sensor offset, the noise: the worst error at rest (6 poses) and
+  in motion (exact velocities).
 
 Also :func:`titan_payload` writes the Titan II estimate (rest, 6 poses) that ``titan-payload``'s
 ``*_payload_accepted`` runs accept (``config/payloads/titan2.yaml``)::
@@ -117,8 +118,6 @@ def motion_estimate(robot: str, root: Path, seed: int):
 
 def random_loads(robot: str, count: int, seed: int) -> dict:
     """Worst errors over ``count`` random loads on the model (exact wrench + offset + seeded noise)."""
-    import pinocchio as pin
-
     from arm_description import urdf_path
     from arm_description.model import ArmModel
 
@@ -137,10 +136,7 @@ def random_loads(robot: str, count: int, seed: int) -> dict:
         heavy = ArmModel.from_urdf(urdf_path(robot))
         m = LOAD[robot] * rng.uniform(0.2, 1.5)
         com = rng.uniform(-0.1, 0.1, 3) + [0.0, 0.0, 0.05]
-        inertia = np.diag(rng.uniform(0.1, 1.0, 3)) * m * 0.01
-        f = heavy.model.frames[heavy.model.getFrameId("tool0")]
-        heavy.set_body_inertia(heavy.nq - 1, heavy.model.inertias[heavy.nq]
-                               + f.placement.act(pin.Inertia(m, com, inertia)))
+        heavy.set_payload(m, com, "tool0")
         offset = rng.normal(0, 5.0, 6) * [1, 1, 1, 0.1, 0.1, 0.1]
 
         def read(model, Qs, samples):
@@ -188,7 +184,7 @@ def analyse(root: Path, seed: int, out: Path | None = None) -> dict:
             "com_error": _metric(1e3 * np.linalg.norm(est.com - truth), "mm"),
             "com_observed": _metric(est.observed, "components")}, est.samples)
         q0 = np.asarray(_sim(robot, root, seed)[1].initial_positions, float)[None]
-        one, _ = rest_estimate(robot, root, seed, q0, com_prior=(0.0, 0.0, 0.0), seconds=POSES * REST_S)
+        one, _ = rest_estimate(robot, root, seed + 1, q0, com_prior=(0.0, 0.0, 0.0), seconds=POSES * REST_S)  # own noise
         controllers[f"{robot}_rest_one_pose"] = _case({
             "mass_error": _metric(100 * (one.mass / LOAD[robot] - 1), "%"),
             "com_error_normal_to_gravity": _metric(1e3 * _gravity_normal(model, q0[0], one.com - truth), "mm"),
