@@ -4,8 +4,9 @@ and the offline run of the same plan agree bit for bit. This is what lets
 tests/experiments/test_targets_offline.py speak for the DDS experiments.
 
 Two cases: the headline puma-fine-triangle (all three controllers), and the Titan path with the most
-parts: titan-payload's torque_pd_payload (hydraulic valve, 7 ms, the payload, the 10 s hold left out
-of the measures, the estimator's re-tare at 5 s). What could differ: the DDS graph runs the real
+parts: titan-payload's torque_pd_payload_accepted (hydraulic valve, 7 ms, the payload, the 10 s hold left
+out of the measures, the estimator's re-tare at 5 s, the estimated payload accepted by ft_estimator and
+joint_controller as payload.* parameters). What could differ: the DDS graph runs the real
 ft_estimator node (the twin its tare form, the same A(q)(w - w_tare) in another order of operations),
 the floating point of params written to YAML and read back, and the trajectory time (the twin uses
 the node's nanosecond stamps). A lost or duplicated sample, a wrong gains section or an override the
@@ -26,7 +27,7 @@ pytestmark = pytest.mark.slow
 
 REL = 1e-6  # relative tolerance on each metric (measured: bit-identical, 0.0, in both cases)
 CASES = [("puma-fine-triangle", None, {"pd", "pid", "torque"}),
-         ("titan-payload", "torque_pd_payload", {"torque_pd_payload"})]
+         ("titan-payload", "torque_pd_payload_accepted", {"torque_pd_payload_accepted"})]
 
 
 @pytest.mark.parametrize("name,controller,expected", CASES, ids=[c[0] for c in CASES])

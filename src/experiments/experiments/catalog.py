@@ -398,7 +398,10 @@ CATALOG: dict[str, TrackingExperiment] = {
                          ("rms_improvement", "improvement", "pi", "torque"),
                          ("rms_improvement_torque_pd", "improvement", "pi", "torque_pd"),
                          ("rms_improvement_payload", "improvement", "pi_payload", "torque_payload"),
-                         ("rms_improvement_torque_pd_payload", "improvement", "pi_payload", "torque_pd_payload")]),
+                         ("rms_improvement_torque_pd_payload", "improvement", "pi_payload", "torque_pd_payload"),
+                         # the payload estimated and accepted (Fig 2.23's claim: loaded within 1.2x unloaded)
+                         *((f"{c}_payload_accepted_over_{c}_rms", "ratio", f"{c}_payload_accepted", c)
+                           for c in TITAN_CONTROLLERS)]),
     ]
 }
 
