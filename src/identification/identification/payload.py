@@ -22,6 +22,10 @@ with G_n, H_n the last body's columns of the base-wrench regressors. Two estimat
   :mod:`ft_estimator.differentiation`'s state-variable filter, positions and wrench filtered alike
   (:func:`smoothed`).
 
+- :class:`RestPayload`: the at-rest estimate of a sample stream (rest windows, stops, the reference
+  captured before the grasp), what the ``payload_estimator`` node (:mod:`identification.payload_node`)
+  runs.
+
 The reference (the unloaded wrench) cancels the sensor offset and most of the model error:
 :func:`wrench_change` takes it measured at rest before the grasp (at the same poses, or at others,
 corrected by the model's prediction), :func:`sensor_offset` for the motion estimate.
