@@ -10,6 +10,7 @@ import numpy as np
 
 @dataclass
 class Encoder:
+    """Quantizing encoder with backward-difference velocity, per joint."""
     resolution: np.ndarray  # rad per count, per joint (0 = not quantized)
     _last: np.ndarray | None = field(default=None, init=False)
 
@@ -17,9 +18,11 @@ class Encoder:
         self.resolution = np.asarray(self.resolution, dtype=float)
 
     def reset(self) -> None:
+        """Forget the last reading (the next velocity is 0)."""
         self._last = None
 
     def quantize(self, q: np.ndarray) -> np.ndarray:
+        """Positions rounded to whole counts (joints of resolution 0 unchanged)."""
         res = self.resolution
         return np.where(res > 0, np.round(q / np.where(res > 0, res, 1.0)) * res, q)
 

@@ -13,6 +13,7 @@ import numpy as np
 
 @dataclass
 class Surface:
+    """A compliant plane the arm can touch (force-control experiments): spring K_env and damper b_env along its normal, thesis chapter 3."""
     point: np.ndarray  # a point of the plane, m, sensor frame
     normal: np.ndarray  # unit normal pointing out of the surface, towards the arm
     stiffness: float = 50e3  # K_env, N/m

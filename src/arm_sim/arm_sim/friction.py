@@ -25,6 +25,7 @@ class LorentzianFriction:
     v2: float = 0.068
 
     def magnitude(self, speed: float) -> float:
+        """Friction magnitude at ``speed`` [rad/s], N·m (eq 2.12)."""
         s = abs(speed)
         return (
             self.coulomb
@@ -43,13 +44,16 @@ class CoulombViscousFriction:
     static: float
 
     def magnitude(self, speed: float) -> float:
+        """Friction magnitude at ``speed`` [rad/s], N·m: the static value at rest."""
         s = abs(speed)
         return self.static if s == 0.0 else self.coulomb + self.viscous * s
 
 
 @dataclass(frozen=True)
 class NoFriction:
+    """A frictionless joint."""
     def magnitude(self, speed: float) -> float:
+        """Always 0 N·m."""
         return 0.0
 
 

@@ -13,6 +13,7 @@ import numpy as np
 
 @dataclass
 class ServoValve:
+    """Dead band then first-order lag between the commanded and the actuator torque, per joint."""
     dead_band: np.ndarray  # N·m, per joint
     time_constant: np.ndarray  # s, per joint (0 = no lag)
     torque: np.ndarray = field(init=False)  # N·m, the actuator torque now
@@ -23,6 +24,7 @@ class ServoValve:
         self.torque = np.zeros_like(self.dead_band)
 
     def reset(self) -> None:
+        """Actuator torques back to zero."""
         self.torque[:] = 0.0
 
     def _alpha(self, dt: float) -> np.ndarray:

@@ -16,6 +16,7 @@ import numpy as np
 
 @dataclass
 class SensorModel:
+    """The base F/T sensor's measurement model (module docstring), seeded."""
     noise_sigma: np.ndarray = field(default_factory=lambda: np.zeros(6))
     offset: np.ndarray = field(default_factory=lambda: np.zeros(6))
     drift_rate: np.ndarray = field(default_factory=lambda: np.zeros(6))
@@ -35,6 +36,7 @@ class SensorModel:
         self.reset()
 
     def reset(self) -> None:
+        """Restart the noise generator from the seed, the filter and the drift from zero."""
         self._rng = np.random.default_rng(self.seed)
         self._filtered: np.ndarray | None = None
         self._time = 0.0

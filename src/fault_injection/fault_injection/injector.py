@@ -47,6 +47,7 @@ class Step:
 
     @property
     def dropped(self) -> bool:
+        """True if the sample was not relayed (a dropout)."""
         return self.stamp is None
 
 

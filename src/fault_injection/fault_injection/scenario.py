@@ -131,6 +131,7 @@ class Fault:
 
     @property
     def axis_names(self) -> list[str]:
+        """The wrench axes the fault acts on, by name (``force.x`` ... ``torque.z``)."""
         return [AXES[i] for i in self.axes]
 
 
@@ -144,6 +145,7 @@ class Scenario:
 
     @property
     def classes(self) -> list[str]:
+        """The class of each fault, in order."""
         return [f.kind for f in self.faults]
 
     def describe(self) -> str:

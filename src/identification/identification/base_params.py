@@ -44,28 +44,35 @@ class BaseParameters:
 
     @property
     def size(self) -> int:
+        """Number of base parameters (identifiable combinations), the rows of ``K``."""
         return len(self.independent)
 
     @property
     def names(self) -> list[str]:
+        """The standard parameter each base parameter is named after (its independent column)."""
         std = self.space.names
         return [std[i] for i in self.independent]
 
     def map(self, phi: np.ndarray) -> np.ndarray:
+        """Base parameters of a standard parameter vector: ``K @ phi`` (eq 4.14's grouping)."""
         return self.K @ np.asarray(phi, float)
 
     def coefficients(self, i: int, digits: int = 12) -> dict[str, float]:
+        """Base parameter ``i`` as {standard parameter name: coefficient}, rounded to ``digits``."""
         names = self.space.names
         return {names[j]: float(round(c, digits)) for j, c in enumerate(self.K[i]) if c != 0.0}
 
     def expression(self, i: int, sig: int = 5) -> str:
+        """Base parameter ``i`` as a readable sum, e.g. ``m_link_2*cx_link_2 - 0.4318*m_link_3``."""
         return format_expression(self.K[i], self.space.names, self.independent[i], sig)
 
     @property
     def expressions(self) -> list[str]:
+        """Every base parameter as a readable sum, in order."""
         return [self.expression(i) for i in range(self.size)]
 
     def fixed_joints(self, joint_names) -> dict[str, float]:
+        """The joints held still in the data, with their angle [rad]."""
         return {name: float(self.fixed[k]) for k, name in enumerate(joint_names) if not self.moving[k]}
 
 

@@ -22,6 +22,7 @@ from identification.parameters import body_links
 
 
 def standard_names(model, friction: bool) -> list[str]:
+    """Names of the conventional (joint-torque) identification's parameters: ten per link, rotor inertias, and with ``friction`` a Coulomb and a viscous coefficient per joint."""
     names = []
     for link in body_links(model)[1:]:
         names += [f"m_{link}", f"m_{link}*cx_{link}", f"m_{link}*cy_{link}", f"m_{link}*cz_{link}",
@@ -33,6 +34,7 @@ def standard_names(model, friction: bool) -> list[str]:
 
 
 def true_vector(model, friction: bool) -> np.ndarray:
+    """The model's own values of :func:`standard_names` (friction coefficients NaN: the simulator's friction is not of that form)."""
     phi = [model.model.inertias[k].toDynamicParameters() for k in range(1, model.model.njoints)]
     phi = np.concatenate(phi + [np.array([j.rotor_inertia for j in model.joints])])
     if friction:
@@ -41,6 +43,7 @@ def true_vector(model, friction: bool) -> np.ndarray:
 
 
 def torque_regressor(model, q, v, a, friction: bool) -> np.ndarray:
+    """Joint-torque regressor Y(q, q̇, q̈) [n x parameters] with rotor inertias (and friction) appended: tau = Y phi."""
     data = model.model.createData()
     n = model.nq
     Y = np.asarray(pin.computeJointTorqueRegressor(model.model, data, q, v, a))

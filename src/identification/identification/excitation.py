@@ -23,6 +23,7 @@ from identification.regressor import WrenchRegressor
 
 @dataclass
 class FourierTrajectory:
+    """Finite Fourier series excitation (Swevers et al. form): q_i(t) = q0_i + sum_k a_ik/(k w) sin(k w t) - b_ik/(k w) cos(k w t), rad."""
     q0: np.ndarray  # (n,) offsets (held joints: their angle)
     a: np.ndarray  # (n, K) (rad/s)
     b: np.ndarray  # (n, K)
@@ -30,6 +31,7 @@ class FourierTrajectory:
 
     @property
     def period(self) -> float:
+        """Period of the excitation [s]."""
         return 2 * np.pi / self.omega
 
     def __call__(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -46,11 +48,13 @@ class FourierTrajectory:
         return q, qd, qdd
 
     def to_dict(self) -> dict:
+        """The trajectory as plain data (the excitation YAML's form)."""
         return {"type": "fourier", "omega": float(self.omega), "period": float(self.period),
                 "q0": self.q0.tolist(), "a": self.a.tolist(), "b": self.b.tolist()}
 
     @classmethod
     def from_dict(cls, d: dict) -> "FourierTrajectory":
+        """The inverse of :meth:`to_dict`."""
         return cls(np.asarray(d["q0"], float), np.asarray(d["a"], float), np.asarray(d["b"], float),
                    float(d["omega"]))
 

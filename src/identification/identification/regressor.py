@@ -31,6 +31,7 @@ class WrenchRegressor:
 
     @property
     def size(self) -> int:
+        """Number of standard parameters (columns of the regressor)."""
         return self.space.size
 
     def kinematics(self, Q: np.ndarray):
