@@ -29,9 +29,20 @@ def experiment(name: str, gains_file: str | None = None, sim: dict | None = None
     return replace(exp, sim={**exp.sim, **(sim or {})}, gains_file=gains_file or exp.gains_file)
 
 
+def _watch(observe):
+    """An ``abort`` hook of :func:`experiments.twin.run` that shows each sample to ``observe`` and never aborts."""
+    def abort(k, sample, outputs) -> bool:
+        observe(k, sample)
+        return False
+    return abort
+
+
 def offline(name: str, controller: str, duration: float | None = None, gains_file: str | None = None,
-            sim: dict | None = None, seed: int = 1) -> dict:
-    """Run one controller of catalog experiment ``name`` offline; its measures (plain numbers)."""
+            sim: dict | None = None, seed: int = 1, observe=None) -> dict:
+    """Run one controller of catalog experiment ``name`` offline; its measures (plain numbers).
+
+    ``observe(k, sample)``, if given, sees every sample the controller answers (e.g. to check the
+    inputs the nodes would get); it cannot change the run."""
     from arm_sim.config import offline_config
     from arm_sim.simulator import ArmSimulator
     from experiments import metrics
@@ -57,7 +68,8 @@ def offline(name: str, controller: str, duration: float | None = None, gains_fil
     traj = build(trajectory_spec(values), base, names, model)
     rec = twin.run(sim_, model, ArmController(joint_configs(values, model)), traj,
                       duration or exp.duration, gravity_ff=bool(values["gravity_feedforward"]),
-                      retare_after=float(plan.params["ft_estimator"].get("retare_after", 0.0)))
+                      retare_after=float(plan.params["ft_estimator"].get("retare_after", 0.0)),
+                      abort=None if observe is None else _watch(observe))
     out = {"wall_s": time.time() - t0, "cpu_s": time.process_time() - c0, "samples": int(rec.t.size)}
     if isinstance(exp, TorqueExperiment):
         j = names.index(exp.joints[0])
