@@ -300,6 +300,50 @@ class ArmModel:
         tau = pin.rnea(model, data, qf, vf, af) if fext is None else pin.rnea(model, data, qf, vf, af, fext)
         return -np.asarray(tau[:6]).copy()
 
+    def base_wrench_affine(self, q, v=None) -> tuple[np.ndarray, np.ndarray]:
+        """The base wrench as an affine function of the transmitted joint torques at (q, v): (c, K) with
+
+            base_wrench(q, v, a(tau)) = c - K tau,   a(tau) = M(q)^-1 (tau - C(q, v) v - g(q)),
+
+        c (6,) and K (6, n) about the sensor centre, sensor axes (v = None: at rest). From the free-flyer
+        model rooted at the sensor (base at rest): its joint-space inertia couples the base and the joints,
+        base wrench = -(M_bj a + h_b), and the joints obey M a + h_j = tau, so K = M_bj M^-1 and
+        c = K h_j - h_b. With |tau_i| bounded (effort limits) this bounds what the arm's own motion can
+        put on the sensor (ft_estimator.plausibility).
+        """
+        n = self.model.nq
+        model, data = self.floating, self.floating_data
+        qf = np.concatenate([[0, 0, 0, 0, 0, 0, 1.0], np.asarray(q, dtype=float)])
+        vf = np.zeros(6 + n) if v is None else np.concatenate([np.zeros(6), np.asarray(v, dtype=float)])
+        M = pin.crba(model, data, qf)  # upper triangle filled
+        h = pin.nonLinearEffects(model, data, qf, vf)
+        Mjj = np.triu(M[6:, 6:]) + np.triu(M[6:, 6:], 1).T
+        K = np.linalg.solve(Mjj, np.asarray(M[:6, 6:]).T).T  # M_bj M_jj^-1 (M_jj symmetric)
+        return K @ h[6:] - h[:6], K
+
+    def reach(self) -> float:
+        """m, an upper bound of the distance from the sensor centre of any point of the arm's frames and
+        centres of mass, in every configuration: the distance to joint 1's origin plus, body by body, the
+        largest distance of that body's frames, centre of mass and next joint from its joint's origin
+        (these are constant for a chain of revolute joints)."""
+        model, data = self.model, self.data
+        q0 = pin.neutral(model)
+        pin.forwardKinematics(model, data, q0)
+        pin.updateFramePlacements(model, data)
+        origins = [data.oMi[j].translation for j in range(model.njoints)]
+        extent = [0.0] * model.njoints  # per joint: its body's largest extent from its origin
+        for j in range(1, model.njoints):
+            extent[j] = float(np.linalg.norm(model.inertias[j].lever))
+            if j + 1 < model.njoints:
+                extent[j] = max(extent[j], float(np.linalg.norm(origins[j + 1] - origins[j])))
+        for f in model.frames:
+            j = f.parentJoint
+            if j > 0:
+                extent[j] = max(extent[j], float(np.linalg.norm(data.oMf[model.getFrameId(f.name)].translation
+                                                                 - origins[j])))
+        s = data.oMf[self._sensor_id].translation
+        return float(np.linalg.norm(origins[1] - s) + sum(extent[1:]))
+
     # ------------------------------------------------- per-body loads (ft_estimator)
     def body_loads(self, q, v=None, a=None) -> np.ndarray:
         """Wrench each body loads its support with: its weight minus the rate of change of its momentum.

@@ -1,0 +1,272 @@
+"""Plausibility of each base-wrench sample: is this a reading the sensor and the arm can produce?
+
+Pure numpy and the arm's model (no ROS). :class:`Plausibility` checks one sample (stamp time t s,
+joint positions q rad, the calibrated wrench W = (F N, M N·m) the arm exerts on the sensor, about
+the sensor centre, sensor axes) and returns a :class:`Result`: one :class:`Verdict` per check,
+each naming the check, the axis (or joint) nearest to its limit, the value and the limit.
+A sample is plausible when every verdict is. The four checks, in the order they are reported:
+
+- ``range``: |W_k| <= the sensor's rated range on axis k (six limits). Default, when the sensor's
+  datasheet values are not given: ``range_factor`` (4) times the largest static load the arm with
+  its payload allowance can put on the sensor: force (m_total + m_payload) |g| on every force axis,
+  moment (m_total + m_payload) |g| R on every moment axis, R = ``ArmModel.reach`` (the farthest any
+  mass or frame of the arm gets from the sensor centre). A base sensor is sized with such a
+  multiple so that the dynamic loads and an overload stay inside its range.
+- ``rate``: |W_k - W_k,prev| / (t - t_prev) <= the axis' maximum rate (N/s, N·m/s), measured
+  against the last *plausible* sample (a rejected reading never becomes the reference, so a reading
+  that jumps back after a fault is not rejected for the jump, and a sustained offset is rejected at
+  its onset only). Default, at each sample: the half-width of the arm-motion envelope of the
+  ``model`` check (below) crossed in ``slew_time`` (25 ms): the actuators are taken to need at
+  least that long to go from zero to full effort (a first-order lag of time constant T has its
+  steepest slope, full effort / T, at a step: the Titan's servo valve has T = 30 ms; a band-limited
+  controller's commands to an electric drive change slower still). A wrench that moves faster did
+  not come from the arm. On the PUMA's Mz (joint 1's torque, effort 97.6 N·m) the default admits
+  4.9 kN·m/s, 39 N·m per 8 ms sample: a 50 N·m step is rejected, a smaller one is left to the
+  controllers' supervisors. Sensor noise is not added: it must stay far below that per-sample
+  change (0.05 N·m here).
+- ``model``: the residual W - c(q, v) must lie within what the arm's own torques, a payload and the
+  sensor's accuracy explain, per axis:
+
+      |W_k - c_k| <= sum_i |K_ki| e_i (1 + effort_margin) + payload_k(q) + tolerance_k,
+
+  with W = c - K tau the base wrench as a function of the transmitted joint torques at (q, v)
+  (``ArmModel.base_wrench_affine``: eqs 2.7-2.9 in the form of the free-flyer model; the arm's
+  weight at q is in c, its accelerations a = M^-1 (tau - C v - g) in K tau), e_i the URDF effort
+  limits. The payload allowance is an external force on the tool up to m_payload |g| on every
+  force axis and its moment, m_payload |g| R, on every moment axis (a carried payload or a contact
+  force alike). The tolerance is ``accuracy`` (2 %) of the rated range: six-axis strain-gauge
+  sensors specify their accuracy as one to two percent of full scale, far above the noise (the
+  experiments' 0.5 N / 0.05 N·m).
+- ``torque``: the joint torques the wrench implies (the ``static`` estimate, eqs 2.7 and 2.10:
+  ``SampleTerms.transmitted``, the model's g(q) plus A(q) (W - W_model)) within the effort limits
+  times (1 + ``effort_margin``). The margin (25 %) covers what the static form leaves out (the
+  proximal links' inertial loads) and friction adding to the actuator while it brakes: the
+  thesis' arms have static friction up to about 12 % of their effort limits.
+
+Default payload allowance: the arm's moving mass (an arm carries at most about its own moving
+mass; the Titan II's 21.4 kg test payload is a third of its 65 kg). A declared ``payload_mass``
+replaces it. NaN/Inf never reach here (the node drops them as malformed); a non-finite value is
+reported as the ``finite`` check. Velocities, when given (the estimator's filter), enter the
+Coriolis and centrifugal part of c; None means at rest.
+
+Usage (the ft_estimator node and force_control's contact estimate call the same code)::
+
+    check = Plausibility(model, PlausibilityConfig())
+    result = check.check(t, q, wrench)     # result.ok, result.failed (the first failing Verdict)
+    if result.ok: check.accept(t, wrench)  # the rate check's reference: only plausible samples
+
+:meth:`Plausibility.check` does not change the checker; :meth:`Plausibility.accept` stores the
+reference of the rate check (:meth:`Plausibility.update` does both), :meth:`Plausibility.reset`
+forgets it (a clock jump).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from arm_description.model import ArmModel
+from ft_estimator.modes import SampleTerms
+
+AXES = ("force.x", "force.y", "force.z", "torque.x", "torque.y", "torque.z")
+UNITS = ("N", "N", "N", "N·m", "N·m", "N·m")
+CHECKS = ("finite", "range", "rate", "model", "torque")
+RANGE_FACTOR = 4.0
+SLEW_TIME = 0.025  # s
+EFFORT_MARGIN = 0.25
+ACCURACY = 0.02
+
+
+@dataclass(frozen=True)
+class PlausibilityConfig:
+    """Limits of :class:`Plausibility` (module docstring). None = the documented default.
+
+    ``range`` (6,) rated range per axis (N, N·m); ``rate`` (6,) maximum rate per axis (N/s, N·m/s),
+    None = the arm-motion envelope over ``slew_time``; ``payload_mass`` kg (None = the arm's moving
+    mass); ``effort_margin`` fraction above the URDF effort limits; ``accuracy`` fraction of the
+    range allowed as sensor error; ``model``/``torque`` switch those two checks.
+    """
+
+    enabled: bool = True
+    range: tuple[float, ...] | None = None
+    range_factor: float = RANGE_FACTOR
+    rate: tuple[float, ...] | None = None
+    slew_time: float = SLEW_TIME
+    payload_mass: float | None = None
+    effort_margin: float = EFFORT_MARGIN
+    accuracy: float = ACCURACY
+    model: bool = True
+    torque: bool = True
+
+    def validate(self) -> None:
+        """Raise ValueError with the reason if a limit is not usable."""
+        for name in ("range", "rate"):
+            value = getattr(self, name)
+            if value is not None:
+                if len(value) != 6:
+                    raise ValueError(f"plausibility {name} needs 6 values (Fx, Fy, Fz, Mx, My, Mz), got {len(value)}")
+                if not all(math.isfinite(v) and v > 0 for v in value):
+                    raise ValueError(f"plausibility {name} limits must be finite and > 0, got {list(value)}")
+        for name, low in (("range_factor", 1.0), ("slew_time", 1e-6), ("effort_margin", 0.0), ("accuracy", 0.0)):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= low):
+                raise ValueError(f"plausibility {name} must be finite and >= {low}, got {v}")
+        if self.payload_mass is not None and not (math.isfinite(self.payload_mass) and self.payload_mass >= 0):
+            raise ValueError(f"plausibility payload_mass must be finite and >= 0 kg, got {self.payload_mass}")
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One check of one sample: the axis (or joint) nearest to its limit, |value| against ``limit``."""
+
+    check: str  # one of CHECKS
+    axis: str  # an AXES name or a joint name
+    value: float
+    limit: float
+    unit: str = ""
+
+    @property
+    def ok(self) -> bool:
+        """True when |value| <= limit."""
+        return bool(abs(self.value) <= self.limit)
+
+    @property
+    def message(self) -> str:
+        """The verdict in words (what diagnostics and warnings show)."""
+        rel = "within" if self.ok else "beyond"
+        return (f"{self.check} check: {self.axis} = {self.value:.6g} {self.unit} {rel} its limit "
+                f"{self.limit:.6g} {self.unit}").replace("  ", " ")
+
+
+@dataclass(frozen=True)
+class Result:
+    """The verdicts of one sample, in :data:`CHECKS` order (the disabled checks left out)."""
+
+    verdicts: tuple[Verdict, ...] = field(default_factory=tuple)
+
+    @property
+    def ok(self) -> bool:
+        return all(v.ok for v in self.verdicts)
+
+    @property
+    def failed(self) -> Verdict | None:
+        """The first failing verdict, or None."""
+        return next((v for v in self.verdicts if not v.ok), None)
+
+
+def _worst(check: str, names, values, limits, units) -> Verdict:
+    """The verdict of the entry with the largest |value| / limit."""
+    values, limits = np.asarray(values, dtype=float), np.asarray(limits, dtype=float)
+    ratio = np.abs(values) / limits
+    k = int(np.argmax(ratio))
+    unit = units[k] if isinstance(units, (tuple, list)) else units
+    return Verdict(check, names[k], float(values[k]), float(limits[k]), unit)
+
+
+class Plausibility:
+    """The checks of the module docstring for one arm (``model``) and limits (``config``); keeps the
+    last plausible sample as the rate check's reference."""
+
+    def __init__(self, model: ArmModel, config: PlausibilityConfig | None = None):
+        self.model = model
+        self.effort = np.array([j.effort for j in model.joints])
+        self.reach = model.reach()
+        self.moving_mass = float(model.link_masses().sum())
+        self._ref: tuple[float, np.ndarray] | None = None
+        self.configure(config or PlausibilityConfig())
+
+    def configure(self, config: PlausibilityConfig) -> None:
+        """New limits (validated; ValueError with the reason). The rate reference is kept."""
+        config.validate()
+        self.config = config
+        weight = float(np.linalg.norm(self.model.gravity))
+        self.payload_force = self.payload_mass * weight
+        if config.range is None:
+            load = (self.model.total_mass() + self.payload_mass) * weight
+            self.range = config.range_factor * np.array([load] * 3 + [load * self.reach] * 3)
+        else:
+            self.range = np.asarray(config.range, dtype=float)
+        self.tolerance = config.accuracy * self.range
+
+    @property
+    def payload_mass(self) -> float:
+        """kg, the payload allowance in use (declared, or the arm's moving mass)."""
+        return self.moving_mass if self.config.payload_mass is None else float(self.config.payload_mass)
+
+    def with_config(self, **changes) -> None:
+        """:meth:`configure` with some fields of the current configuration changed."""
+        self.configure(replace(self.config, **changes))
+
+    def reset(self) -> None:
+        """Forget the rate check's reference (e.g. after a clock jump)."""
+        self._ref = None
+
+    # ------------------------------------------------------------------ the checks
+    def envelope(self, q, velocity=None) -> tuple[np.ndarray, np.ndarray]:
+        """(c, half-width) (6,): the base wrenches the arm's own torques (|tau_i| <= e_i (1 + margin))
+        can produce at (q, v) lie in c +- half-width (``ArmModel.base_wrench_affine``)."""
+        c, K = self.model.base_wrench_affine(q, velocity)
+        return c, np.abs(K) @ (self.effort * (1.0 + self.config.effort_margin))
+
+    def payload_allowance(self) -> np.ndarray:
+        """(6,) N, N·m: the external tool force allowed on every force axis and its moment about the
+        sensor centre on every moment axis (a bound in every configuration: arm = ``reach``)."""
+        f = self.payload_force
+        return np.array([f] * 3 + [f * self.reach] * 3)
+
+    def check_range(self, wrench) -> Verdict:
+        return _worst("range", AXES, wrench, self.range, UNITS)
+
+    def check_rate(self, t: float, wrench, half_width=None) -> Verdict | None:
+        """None when there is no reference yet (first sample) or time did not advance."""
+        if self._ref is None or not t > self._ref[0]:
+            return None
+        rate = (np.asarray(wrench, dtype=float) - self._ref[1]) / (t - self._ref[0])
+        if self.config.rate is not None:
+            limit = np.asarray(self.config.rate, dtype=float)
+        else:
+            limit = half_width / self.config.slew_time
+        return _worst("rate", AXES, rate, limit, tuple(u + "/s" for u in UNITS))
+
+    def check_model(self, wrench, c, half_width) -> Verdict:
+        limit = half_width + self.payload_allowance() + self.tolerance
+        return _worst("model", AXES, np.asarray(wrench, dtype=float) - c, limit, UNITS)
+
+    def check_torque(self, q, wrench) -> Verdict:
+        tau = SampleTerms(self.model, np.asarray(q, dtype=float)).transmitted(wrench)
+        return _worst("torque", self.model.joint_names, tau, self.effort * (1.0 + self.config.effort_margin), "N·m")
+
+    def check(self, t: float, q, wrench, velocity=None) -> Result:
+        """Every enabled check of one sample (t s, q rad, calibrated wrench (6,), optional velocity
+        rad/s); the checker is not changed. An empty Result (ok) when ``enabled`` is off."""
+        cfg = self.config
+        if not cfg.enabled:
+            return Result()
+        wrench = np.asarray(wrench, dtype=float)
+        if not np.all(np.isfinite(wrench)):
+            k = int(np.flatnonzero(~np.isfinite(wrench))[0])
+            return Result((Verdict("finite", AXES[k], float(wrench[k]), math.inf, UNITS[k]),))
+        verdicts = [self.check_range(wrench)]
+        c = half = None
+        if cfg.model or cfg.rate is None:
+            c, half = self.envelope(q, velocity)
+        rate = self.check_rate(float(t), wrench, half)
+        if rate is not None:
+            verdicts.append(rate)
+        if cfg.model:
+            verdicts.append(self.check_model(wrench, c, half))
+        if cfg.torque:
+            verdicts.append(self.check_torque(q, wrench))
+        return Result(tuple(verdicts))
+
+    def accept(self, t: float, wrench) -> None:
+        """Make (t, wrench) the rate check's reference (call it for plausible samples only)."""
+        self._ref = (float(t), np.array(wrench, dtype=float))
+
+    def update(self, t: float, q, wrench, velocity=None) -> Result:
+        """:meth:`check`, then :meth:`accept` if the sample is plausible."""
+        result = self.check(t, q, wrench, velocity)
+        if result.ok:
+            self.accept(t, wrench)
+        return result
