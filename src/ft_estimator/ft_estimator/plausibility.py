@@ -37,11 +37,13 @@ A sample is plausible when every verdict is. The four checks, in the order they 
   force alike). The tolerance is ``accuracy`` (2 %) of the rated range: six-axis strain-gauge
   sensors specify their accuracy as one to two percent of full scale, far above the noise (the
   experiments' 0.5 N / 0.05 N·m).
-- ``torque``: the joint torques the wrench implies (the ``static`` estimate, eqs 2.7 and 2.10:
-  ``SampleTerms.transmitted``, the model's g(q) plus A(q) (W - W_model)) within the effort limits
-  times (1 + ``effort_margin``). The margin (25 %) covers what the static form leaves out (the
-  proximal links' inertial loads) and friction adding to the actuator while it brakes: the
-  thesis' arms have static friction up to about 12 % of their effort limits.
+- ``torque``: the joint torques the wrench implies within the effort limits times
+  (1 + ``effort_margin``): the ``static`` estimate (eqs 2.7 and 2.10, ``SampleTerms.transmitted``:
+  the model's g(q) plus A(q) (W - W_model)), or the ``dynamic`` one (eqs 2.7-2.9) when velocities
+  and accelerations are given. The margin (25 %) covers friction adding to the actuator while it
+  brakes (the thesis' arms have static friction up to about 12 % of their effort limits) and, in
+  the static form, the proximal links' inertial loads of a slow (fine) motion; a fast motion
+  checked in the static form can exceed it (give the accelerations).
 
 Default payload allowance: the arm's moving mass (an arm carries at most about its own moving
 mass; the Titan II's 21.4 kg test payload is a third of its 65 kg). A declared ``payload_mass``
@@ -233,13 +235,16 @@ class Plausibility:
         limit = half_width + self.payload_allowance() + self.tolerance
         return _worst("model", AXES, np.asarray(wrench, dtype=float) - c, limit, UNITS)
 
-    def check_torque(self, q, wrench) -> Verdict:
-        tau = SampleTerms(self.model, np.asarray(q, dtype=float)).transmitted(wrench)
+    def check_torque(self, q, wrench, velocity=None, acceleration=None) -> Verdict:
+        moving = velocity is not None and acceleration is not None
+        tau = SampleTerms(self.model, np.asarray(q, dtype=float)).transmitted(
+            wrench, velocity if moving else None, acceleration if moving else None)
         return _worst("torque", self.model.joint_names, tau, self.effort * (1.0 + self.config.effort_margin), "N·m")
 
-    def check(self, t: float, q, wrench, velocity=None) -> Result:
+    def check(self, t: float, q, wrench, velocity=None, acceleration=None) -> Result:
         """Every enabled check of one sample (t s, q rad, calibrated wrench (6,), optional velocity
-        rad/s); the checker is not changed. An empty Result (ok) when ``enabled`` is off."""
+        rad/s and acceleration rad/s²); the checker is not changed. An empty Result (ok) when
+        ``enabled`` is off."""
         cfg = self.config
         if not cfg.enabled:
             return Result()
@@ -257,16 +262,16 @@ class Plausibility:
         if cfg.model:
             verdicts.append(self.check_model(wrench, c, half))
         if cfg.torque:
-            verdicts.append(self.check_torque(q, wrench))
+            verdicts.append(self.check_torque(q, wrench, velocity, acceleration))
         return Result(tuple(verdicts))
 
     def accept(self, t: float, wrench) -> None:
         """Make (t, wrench) the rate check's reference (call it for plausible samples only)."""
         self._ref = (float(t), np.array(wrench, dtype=float))
 
-    def update(self, t: float, q, wrench, velocity=None) -> Result:
+    def update(self, t: float, q, wrench, velocity=None, acceleration=None) -> Result:
         """:meth:`check`, then :meth:`accept` if the sample is plausible."""
-        result = self.check(t, q, wrench, velocity)
+        result = self.check(t, q, wrench, velocity, acceleration)
         if result.ok:
             self.accept(t, wrench)
         return result
