@@ -120,6 +120,8 @@ def test_range_default_is_a_multiple_of_the_static_load_and_explicit_limits_appl
     check.with_config(range=(2000.0, 2000.0, 500.0, 1000.0, 1000.0, 1000.0))
     bad = check.check(0.0, q, w).failed
     assert (bad.check, bad.axis, bad.limit) == ("range", "force.z", 500.0)
+    check.with_config(range=(0.0, 0.0, 500.0, 0.0, 0.0, 0.0))  # 0: that axis' default
+    assert check.range[2] == 500.0 and check.range[0] == pytest.approx(4 * load)
 
 
 def test_rate_rejects_a_50_Nm_mz_step_on_the_puma_but_not_a_reading_that_returns(models):
@@ -213,7 +215,7 @@ def test_disabled_and_non_finite_and_invalid_configuration(models):
     check.with_config(enabled=True)
     bad = check.check(0.0, q, np.array([0, 0, math.nan, 0, 0, 0])).failed
     assert (bad.check, bad.axis) == ("finite", "force.z")
-    for cfg, reason in [(dict(range=(1.0,) * 5), "needs 6 values"), (dict(rate=(0.0,) * 6), "finite and > 0"),
+    for cfg, reason in [(dict(range=(1.0,) * 5), "needs 6 values"), (dict(rate=(-1.0,) * 6), "finite and >= 0"),
                         (dict(slew_time=0.0), "slew_time"), (dict(payload_mass=-1.0), "payload_mass")]:
         with pytest.raises(ValueError, match=reason):
             PlausibilityConfig(**cfg).validate()

@@ -85,7 +85,7 @@ class PlausibilityConfig:
     """Limits of :class:`Plausibility` (module docstring). None = the documented default.
 
     ``range`` (6,) rated range per axis (N, N·m); ``rate`` (6,) maximum rate per axis (N/s, N·m/s),
-    None = the arm-motion envelope over ``slew_time``; ``payload_mass`` kg (None = the arm's moving
+    None = the arm-motion envelope over ``slew_time``; in both a 0 entry means that axis' default; ``payload_mass`` kg (None = the arm's moving
     mass); ``effort_margin`` fraction above the URDF effort limits; ``accuracy`` fraction of the
     range allowed as sensor error; ``model``/``torque`` switch those two checks.
     """
@@ -108,8 +108,9 @@ class PlausibilityConfig:
             if value is not None:
                 if len(value) != 6:
                     raise ValueError(f"plausibility {name} needs 6 values (Fx, Fy, Fz, Mx, My, Mz), got {len(value)}")
-                if not all(math.isfinite(v) and v > 0 for v in value):
-                    raise ValueError(f"plausibility {name} limits must be finite and > 0, got {list(value)}")
+                if not all(math.isfinite(v) and v >= 0 for v in value):
+                    raise ValueError(f"plausibility {name} limits must be finite and >= 0 (0 = the default), "
+                                     f"got {list(value)}")
         for name, low in (("range_factor", 1.0), ("slew_time", 1e-6), ("effort_margin", 0.0), ("accuracy", 0.0)):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= low):
@@ -184,11 +185,11 @@ class Plausibility:
         self.config = config
         weight = float(np.linalg.norm(self.model.gravity))
         self.payload_force = self.payload_mass * weight
-        if config.range is None:
-            load = (self.model.total_mass() + self.payload_mass) * weight
-            self.range = config.range_factor * np.array([load] * 3 + [load * self.reach] * 3)
-        else:
-            self.range = np.asarray(config.range, dtype=float)
+        load = (self.model.total_mass() + self.payload_mass) * weight
+        self.range = config.range_factor * np.array([load] * 3 + [load * self.reach] * 3)
+        if config.range is not None:
+            given = np.asarray(config.range, dtype=float)
+            self.range = np.where(given > 0, given, self.range)
         self.tolerance = config.accuracy * self.range
 
     @property
@@ -225,10 +226,10 @@ class Plausibility:
         if self._ref is None or not t > self._ref[0]:
             return None
         rate = (np.asarray(wrench, dtype=float) - self._ref[1]) / (t - self._ref[0])
+        limit = None if half_width is None else half_width / self.config.slew_time
         if self.config.rate is not None:
-            limit = np.asarray(self.config.rate, dtype=float)
-        else:
-            limit = half_width / self.config.slew_time
+            given = np.asarray(self.config.rate, dtype=float)
+            limit = given if limit is None else np.where(given > 0, given, limit)
         return _worst("rate", AXES, rate, limit, tuple(u + "/s" for u in UNITS))
 
     def check_model(self, wrench, c, half_width) -> Verdict:
@@ -254,7 +255,7 @@ class Plausibility:
             return Result((Verdict("finite", AXES[k], float(wrench[k]), math.inf, UNITS[k]),))
         verdicts = [self.check_range(wrench)]
         c = half = None
-        if cfg.model or cfg.rate is None:
+        if cfg.model or cfg.rate is None or not all(r > 0 for r in cfg.rate):
             c, half = self.envelope(q, velocity)
         rate = self.check_rate(float(t), wrench, half)
         if rate is not None:
