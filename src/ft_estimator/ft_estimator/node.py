@@ -337,7 +337,8 @@ class FtEstimatorNode(Node):
         self.invalid += 1
         self.fault = verdict
         self.valid_since = None
-        self._warn("implausible", f"implausible base_wrench at {stamp * 1e-9:.9f} s, not used: {verdict.message}")
+        self._warn(f"implausible {verdict.check}",
+                   f"implausible base_wrench at {stamp * 1e-9:.9f} s, not used: {verdict.message}")
         if not self.faulted:
             self.faulted = True
             self._publish_diagnostics()
