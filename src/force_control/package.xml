@@ -9,6 +9,7 @@
   <exec_depend>arm_description</exec_depend>
   <exec_depend>basesense_ros</exec_depend>
   <exec_depend>joint_controllers</exec_depend>
+  <exec_depend>ft_estimator</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

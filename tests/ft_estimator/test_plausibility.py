@@ -10,7 +10,7 @@ import pytest
 
 from arm_description import urdf_path
 from arm_description.model import ArmModel
-from ft_estimator.plausibility import AXES, Plausibility, PlausibilityConfig, Verdict
+from ft_estimator.plausibility import AXES, Monitor, Plausibility, PlausibilityConfig, Verdict
 
 ROBOTS = ("puma550", "titan2", "testarm")
 DT = 0.008  # the PUMA's control period
@@ -219,3 +219,26 @@ def test_disabled_and_non_finite_and_invalid_configuration(models):
                         (dict(slew_time=0.0), "slew_time"), (dict(payload_mass=-1.0), "payload_mass")]:
         with pytest.raises(ValueError, match=reason):
             PlausibilityConfig(**cfg).validate()
+
+
+def test_monitor_latches_until_the_window_of_plausible_samples(models):
+    model = models["puma550"]
+    q = np.array([-3.1416, 0.0, -1.5708, 0.0, 0.0])
+    w = _static(model, q)
+    bad = w + np.array([0, 0, -1e7, 0, 0, 0])
+    mon = Monitor(Plausibility(model), window=0.05)
+    assert mon.update(0.0, q, w).ok and not mon.faulted and not mon.changed
+    assert not mon.update(DT, q, bad).ok and mon.faulted and mon.changed
+    assert (mon.fault.check, mon.invalid) == ("range", 1)
+    faulted = []
+    for k in range(2, 12):
+        assert mon.update(k * DT, q, w).ok
+        faulted.append(mon.faulted)
+    # plausible from 2 DT on: still ERROR until 2 DT + 0.05 s (k = 9, 56 ms), OK from then on
+    assert faulted == [True] * 7 + [False] * 3
+    assert mon.update(12 * DT, q, bad).ok is False and mon.invalid == 2 and mon.plausible_for is None
+    mon.update(13 * DT, q, w)
+    assert mon.plausible_for == 0.0 and mon.faulted
+    mon.window = 0.0
+    mon.update(14 * DT, q, w)
+    assert not mon.faulted and mon.changed

@@ -58,7 +58,7 @@ from ft_estimator.differentiation import METHODS, FilterConfig
 from ft_estimator.estimator import TorqueEstimator
 from ft_estimator.identified import load_parameters
 from ft_estimator.modes import MODES
-from ft_estimator.plausibility import AXES, Plausibility, PlausibilityConfig, Verdict
+from ft_estimator.plausibility import AXES, Monitor, Plausibility, Verdict, plausibility_config, plausibility_params
 
 ALL = "all"
 JOINT_STATES, WRENCH = "joint_states", "base_wrench"  # the joined streams, named by their topics
@@ -113,56 +113,6 @@ def joint_params(names: list[str]) -> list[Param]:
                   f"({', '.join(names)})", read_only=True, check=check)]
 
 
-def plausibility_params(model: ArmModel) -> list[Param]:
-    """The ``plausibility.*`` parameters (:mod:`ft_estimator.plausibility`), all live; the payload
-    allowance's default is ``model``'s moving mass."""
-    d = PlausibilityConfig()
-    moving = float(model.link_masses().sum())
-    return [
-        Param("plausibility.enabled", d.enabled, "check every base_wrench sample; an implausible one gives "
-              "an estimate with every effort NaN and ERROR diagnostics naming the check"),
-        Param("plausibility.range.force", [0.0] * 3, "the sensor's rated range on Fx, Fy, Fz; 0 = "
-              "range.factor x the largest static load (arm + payload allowance)", 0.0, 1e9, length=3, unit="N"),
-        Param("plausibility.range.moment", [0.0] * 3, "the sensor's rated range on Mx, My, Mz; 0 = "
-              "range.factor x the largest static moment (arm + payload allowance at the arm's reach)",
-              0.0, 1e9, length=3, unit="N·m"),
-        Param("plausibility.range.factor", d.range_factor, "default rated range as a multiple of the "
-              "largest static load", 1.0, 1000.0),
-        Param("plausibility.rate.force", [0.0] * 3, "maximum rate of change of Fx, Fy, Fz since the last "
-              "plausible sample; 0 = the arm's torque envelope crossed in rate.slew_time", 0.0, 1e12,
-              length=3, unit="N/s"),
-        Param("plausibility.rate.moment", [0.0] * 3, "maximum rate of change of Mx, My, Mz; 0 = the arm's "
-              "torque envelope crossed in rate.slew_time", 0.0, 1e12, length=3, unit="N·m/s"),
-        Param("plausibility.rate.slew_time", d.slew_time, "shortest time in which the actuators go from "
-              "zero to full effort (default rate limits)", 1e-4, 10.0, unit="s"),
-        Param("plausibility.payload_mass", moving, "payload allowance: the largest tool load (payload or "
-              "contact force / g) the wrench may carry beyond the arm's model; default the arm's moving mass",
-              0.0, 1e5, unit="kg"),
-        Param("plausibility.effort_margin", d.effort_margin, "fraction above the URDF effort limits the "
-              "joint torques may reach (friction, unmodelled loads)", 0.0, 10.0),
-        Param("plausibility.accuracy", d.accuracy, "sensor error allowed in the model check, as a fraction "
-              "of the rated range", 0.0, 1.0),
-        Param("plausibility.model_check", d.model, "check the wrench against what the arm's torques, the "
-              "payload allowance and the accuracy explain"),
-        Param("plausibility.torque_check", d.torque, "check the joint torques the wrench implies against "
-              "the effort limits"),
-        Param("plausibility.window", 1.0, "diagnostics stay at ERROR until the wrench has been plausible "
-              "for this long (stamp time) after the last implausible sample", 0.0, 3600.0, unit="s"),
-    ]
-
-
-def plausibility_config(values: dict) -> PlausibilityConfig:
-    """The typed plausibility configuration of the node's parameter ``values`` (0 entries = defaults)."""
-    rng = tuple(values["plausibility.range.force"]) + tuple(values["plausibility.range.moment"])
-    rate = tuple(values["plausibility.rate.force"]) + tuple(values["plausibility.rate.moment"])
-    return PlausibilityConfig(
-        enabled=values["plausibility.enabled"], range=rng if any(rng) else None,
-        range_factor=values["plausibility.range.factor"], rate=rate if any(rate) else None,
-        slew_time=values["plausibility.rate.slew_time"], payload_mass=values["plausibility.payload_mass"],
-        effort_margin=values["plausibility.effort_margin"], accuracy=values["plausibility.accuracy"],
-        model=values["plausibility.model_check"], torque=values["plausibility.torque_check"])
-
-
 def estimator_config(values: dict) -> EstimatorConfig:
     """The typed estimator configuration of the node's parameter ``values``."""
     joints = None if list(values["joints"]) == [ALL] else tuple(values["joints"])
@@ -190,10 +140,8 @@ class FtEstimatorNode(Node):
         self.params.add(joint_params(self.model.joint_names))
         self.params.add(plausibility_params(self.model))
         self.plausibility = Plausibility(self.model, plausibility_config(self.params.values))
-        self.invalid = 0  # implausible samples answered with NaN efforts
-        self.fault: Verdict | None = None  # the last failed check
-        self.faulted = False  # diagnostics at ERROR (until the plausibility window has passed)
-        self.valid_since: int | None = None  # ns, first plausible stamp after the last implausible one
+        # diagnostics at ERROR from an implausible sample until plausibility.window s of plausible ones
+        self.monitor = Monitor(self.plausibility, self.params["plausibility.window"])
         self.joint_names = self.model.joint_names
         parameters = None
         if self.params["parameters_file"]:
@@ -234,6 +182,7 @@ class FtEstimatorNode(Node):
             if not hasattr(self, "plausibility"):
                 return
             self.plausibility.configure(plausibility_config({**self.params.values, **changes}))
+            self.monitor.window = float(changes.get("plausibility.window", self.monitor.window))
             if all(k.startswith("plausibility.") for k in changes):
                 self.get_logger().info(f"parameters changed: {changes}")
                 return
@@ -292,8 +241,7 @@ class FtEstimatorNode(Node):
             self._warn(f"drop {topic}", f"dropped {topic}: {res.dropped}")
         if res.restarted:
             self.estimator.reset()
-            self.plausibility.reset()
-            self.valid_since = None
+            self.monitor.reset()
             self.last_stamp = None
             self.origin = None
             self.get_logger().warn(f"clock jumped back on {topic} (to {stamp * 1e-9:.6f} s): buffers, "
@@ -311,13 +259,12 @@ class FtEstimatorNode(Node):
         idx = self.estimator.output_index
         wrench = self.estimator.calibration.apply(sample.values[WRENCH])
         last = self.estimator.last  # the filter's velocity (and acceleration, dynamic mode) one sample back
-        result = self.plausibility.check(t, q, wrench, None if last is None else last.velocity,
-                                         last.acceleration if last is not None and
-                                         self.estimator.config.mode == "dynamic" else None)
+        result = self.monitor.update(t, q, wrench, None if last is None else last.velocity,
+                                     last.acceleration if last is not None and
+                                     self.estimator.config.mode == "dynamic" else None)
         if not result.ok:  # not fed to the estimator: its filter and tare never see the reading
             self._implausible(stamp, q[idx], result.failed)
             return
-        self.plausibility.accept(t, wrench)
         try:
             est = self.estimator.update(t, q, sample.values[WRENCH], v)
         except ValueError as err:  # inputs are checked on arrival; kept so that one sample never kills the node
@@ -326,31 +273,19 @@ class FtEstimatorNode(Node):
         self.pub.publish(m.joint_state(self.estimator.output_names, m.time_from_ns(stamp),
                                        position=q[idx], effort=est.torque[idx]))
         self.last_stamp = stamp
-        if self.faulted:
-            self._plausible(stamp)
+        if self.monitor.changed:
+            self.get_logger().info(f"base_wrench plausible again for {self.monitor.window:.3f} s (last failure: "
+                                   f"{self.monitor.fault.message}; {self.monitor.invalid} implausible samples)")
+            self._publish_diagnostics()
 
     def _implausible(self, stamp: int, q, verdict: Verdict) -> None:
         """Answer an implausible sample: every effort NaN (the positions used), diagnostics to ERROR."""
         self.pub.publish(m.joint_state(self.estimator.output_names, m.time_from_ns(stamp), position=q,
                                        effort=np.full(len(q), np.nan)))
         self.last_stamp = stamp
-        self.invalid += 1
-        self.fault = verdict
-        self.valid_since = None
         self._warn(f"implausible {verdict.check}",
                    f"implausible base_wrench at {stamp * 1e-9:.9f} s, not used: {verdict.message}")
-        if not self.faulted:
-            self.faulted = True
-            self._publish_diagnostics()
-
-    def _plausible(self, stamp: int) -> None:
-        """A plausible sample while ERROR: back to OK once plausible for ``plausibility.window`` s."""
-        if self.valid_since is None or stamp < self.valid_since:
-            self.valid_since = stamp
-        if (stamp - self.valid_since) * 1e-9 >= self.params["plausibility.window"] - 1e-12:
-            self.faulted = False
-            self.get_logger().info(f"base_wrench plausible again for {(stamp - self.valid_since) * 1e-9:.3f} s "
-                                   f"(last failure: {self.fault.message}; {self.invalid} implausible samples)")
+        if self.monitor.changed:
             self._publish_diagnostics()
 
     # ------------------------------------------------------------ services and diagnostics
@@ -372,11 +307,12 @@ class FtEstimatorNode(Node):
         bad = self.malformed[JOINT_STATES] + self.malformed[WRENCH]
         status.level = DiagnosticStatus.WARN if bad else DiagnosticStatus.OK
         status.message = f"{bad} malformed messages dropped" if bad else "ok"
-        if self.faulted:
+        mon = self.monitor
+        if mon.faulted:
             status.level = DiagnosticStatus.ERROR
-            status.message = (f"implausible base_wrench ({self.fault.message}): estimates with NaN efforts; "
-                              f"{self.invalid} implausible samples")
-        f = self.fault
+            status.message = (f"implausible base_wrench ({mon.fault.message}): estimates with NaN efforts; "
+                              f"{mon.invalid} implausible samples")
+        f = mon.fault
         tare = self.estimator.tare_state
         values = {
             "mode": cfg.mode, "remove_gravity": str(cfg.remove_gravity), "pairs": c.joined,
@@ -386,12 +322,11 @@ class FtEstimatorNode(Node):
             "last_stamp": "none" if self.last_stamp is None else f"{self.last_stamp * 1e-9:.9f}",
             "tare_time": "none" if tare is None else f"{tare.time + (self.origin or 0) * 1e-9:.9f}",
             "plausibility": ("off" if not self.plausibility.config.enabled else
-                             "implausible" if self.faulted else "ok"),
-            "invalid_samples": self.invalid,
+                             "implausible" if mon.faulted else "ok"),
+            "invalid_samples": mon.invalid,
             "check": "none" if f is None else f.check, "axis": "none" if f is None else f.axis,
             "value": "none" if f is None else f"{f.value:.6g}", "limit": "none" if f is None else f"{f.limit:.6g}",
-            "plausible_for": ("none" if not self.faulted or self.valid_since is None or self.last_stamp is None
-                              else f"{(self.last_stamp - self.valid_since) * 1e-9:.3f}"),
+            "plausible_for": "none" if mon.plausible_for is None else f"{mon.plausible_for:.3f}",
         }
         status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         msg = DiagnosticArray(status=[status])

@@ -69,6 +69,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from arm_description.model import ArmModel
+from basesense_ros.param_spec import Param
 from ft_estimator.modes import SampleTerms
 
 AXES = ("force.x", "force.y", "force.z", "torque.x", "torque.y", "torque.z")
@@ -276,3 +277,107 @@ class Plausibility:
         if result.ok:
             self.accept(t, wrench)
         return result
+
+
+
+class Monitor:
+    """The plausibility state of a stream of samples, as a node reports it: :class:`Plausibility` on
+    each sample, the count of implausible ones, the last failed verdict, and ``faulted`` -- set by an
+    implausible sample, cleared only once the samples have been plausible for ``window`` s of stamp
+    time since the first plausible one after it (the plausibility window). The ft_estimator node's
+    diagnostics are this state; force_control's contact estimate can hold the same.
+
+    ``update`` returns the sample's :class:`Result`; ``changed`` tells whether ``faulted`` flipped on it.
+    """
+
+    def __init__(self, checker: Plausibility, window: float = 1.0):
+        self.checker = checker
+        self.window = float(window)
+        self.invalid = 0
+        self.fault: Verdict | None = None
+        self.faulted = False
+        self.valid_since: float | None = None  # s, first plausible sample after the last implausible one
+        self.last_time: float | None = None
+        self.changed = False
+
+    def update(self, t: float, q, wrench, velocity=None, acceleration=None) -> Result:
+        """Check one sample (t in s of stamp time; see :meth:`Plausibility.check`) and update the state."""
+        result = self.checker.update(t, q, wrench, velocity, acceleration)
+        was = self.faulted
+        self.last_time = float(t)
+        if not result.ok:
+            self.invalid += 1
+            self.fault = result.failed
+            self.faulted = True
+            self.valid_since = None
+        elif self.faulted:
+            if self.valid_since is None or t < self.valid_since:
+                self.valid_since = float(t)
+            if t - self.valid_since >= self.window - 1e-12:
+                self.faulted = False
+        self.changed = self.faulted != was
+        return result
+
+    @property
+    def plausible_for(self) -> float | None:
+        """s of plausible samples since the last implausible one while ``faulted`` (None otherwise)."""
+        if not self.faulted or self.valid_since is None or self.last_time is None:
+            return None
+        return self.last_time - self.valid_since
+
+    def reset(self) -> None:
+        """A clock jump: the rate reference and the window restart (a fault stays until a window passes)."""
+        self.checker.reset()
+        self.valid_since = None
+
+
+# ------------------------------------------------------------------ node parameters
+def plausibility_params(model: ArmModel) -> list[Param]:
+    """The ``plausibility.*`` parameters of a node that checks wrenches (the ft_estimator node; the same
+    names for force_control's contact estimate), all live; the payload allowance's default is
+    ``model``'s moving mass. :func:`plausibility_config` turns their values into the configuration."""
+    d = PlausibilityConfig()
+    moving = float(model.link_masses().sum())
+    return [
+        Param("plausibility.enabled", d.enabled, "check every base_wrench sample; an implausible one gives "
+              "an estimate with every effort NaN and ERROR diagnostics naming the check"),
+        Param("plausibility.range.force", [0.0] * 3, "the sensor's rated range on Fx, Fy, Fz; 0 = "
+              "range.factor x the largest static load (arm + payload allowance)", 0.0, 1e9, length=3, unit="N"),
+        Param("plausibility.range.moment", [0.0] * 3, "the sensor's rated range on Mx, My, Mz; 0 = "
+              "range.factor x the largest static moment (arm + payload allowance at the arm's reach)",
+              0.0, 1e9, length=3, unit="N·m"),
+        Param("plausibility.range.factor", d.range_factor, "default rated range as a multiple of the "
+              "largest static load", 1.0, 1000.0),
+        Param("plausibility.rate.force", [0.0] * 3, "maximum rate of change of Fx, Fy, Fz since the last "
+              "plausible sample; 0 = the arm's torque envelope crossed in rate.slew_time", 0.0, 1e12,
+              length=3, unit="N/s"),
+        Param("plausibility.rate.moment", [0.0] * 3, "maximum rate of change of Mx, My, Mz; 0 = the arm's "
+              "torque envelope crossed in rate.slew_time", 0.0, 1e12, length=3, unit="N·m/s"),
+        Param("plausibility.rate.slew_time", d.slew_time, "shortest time in which the actuators go from "
+              "zero to full effort (default rate limits)", 1e-4, 10.0, unit="s"),
+        Param("plausibility.payload_mass", moving, "payload allowance: the largest tool load (payload or "
+              "contact force / g) the wrench may carry beyond the arm's model; default the arm's moving mass",
+              0.0, 1e5, unit="kg"),
+        Param("plausibility.effort_margin", d.effort_margin, "fraction above the URDF effort limits the "
+              "joint torques may reach (friction, unmodelled loads)", 0.0, 10.0),
+        Param("plausibility.accuracy", d.accuracy, "sensor error allowed in the model check, as a fraction "
+              "of the rated range", 0.0, 1.0),
+        Param("plausibility.model_check", d.model, "check the wrench against what the arm's torques, the "
+              "payload allowance and the accuracy explain"),
+        Param("plausibility.torque_check", d.torque, "check the joint torques the wrench implies against "
+              "the effort limits"),
+        Param("plausibility.window", 1.0, "diagnostics stay at ERROR until the wrench has been plausible "
+              "for this long (stamp time) after the last implausible sample", 0.0, 3600.0, unit="s"),
+    ]
+
+
+def plausibility_config(values: dict) -> PlausibilityConfig:
+    """The typed plausibility configuration of the node's parameter ``values`` (0 entries = defaults)."""
+    rng = tuple(values["plausibility.range.force"]) + tuple(values["plausibility.range.moment"])
+    rate = tuple(values["plausibility.rate.force"]) + tuple(values["plausibility.rate.moment"])
+    return PlausibilityConfig(
+        enabled=values["plausibility.enabled"], range=rng if any(rng) else None,
+        range_factor=values["plausibility.range.factor"], rate=rate if any(rate) else None,
+        slew_time=values["plausibility.rate.slew_time"], payload_mass=values["plausibility.payload_mass"],
+        effort_margin=values["plausibility.effort_margin"], accuracy=values["plausibility.accuracy"],
+        model=values["plausibility.model_check"], torque=values["plausibility.torque_check"])
