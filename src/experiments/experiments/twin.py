@@ -26,6 +26,8 @@ import numpy as np
 from basesense_ros.stamps import to_ns
 from ft_estimator import EstimatorConfig, TorqueEstimator
 from joint_controllers.laws import ArmController
+from joint_controllers.supervisor import (EST_INVALID, EST_MISSING, EST_OK, EST_UNUSED, SampleCheck,
+                                          SupervisedArm, Supervisor)
 from joint_controllers.trajectories import Trajectory
 
 #: ``step(k, sample) -> command`` (N·m, simulator joint order), or None to end the run after sample k
@@ -69,6 +71,8 @@ class Record:
     tau_est: np.ndarray
     transmitted: np.ndarray  # N·m, ground truth joint torque
     saturated: np.ndarray  # bool
+    state: np.ndarray | None = None  # the supervisor's state per sample (None: run without one)
+    detections: tuple = ()  # the supervisor's transitions (t, trigger, state entered)
 
     @property
     def error(self) -> np.ndarray:
@@ -89,9 +93,13 @@ class PositionStep:
     FIELDS = ("q", "q_true", "qd", "command", "tau_des", "tau_est", "transmitted")
 
     def __init__(self, model, controller: ArmController, trajectory: Trajectory, steps: int,
-                 estimator: TorqueEstimator | None, gravity_ff: bool, abort=None):
+                 estimator: TorqueEstimator | None, gravity_ff: bool, abort=None,
+                 supervisor: Supervisor | None = None, relayed=None):
         self.model, self.controller, self.trajectory = model, controller, trajectory
         self.estimator, self.gravity_ff, self.abort = estimator, gravity_ff, abort
+        self.arm = None if supervisor is None else SupervisedArm(controller, supervisor)
+        self.relayed = relayed  # relayed(k, sample) -> False: sample k's wrench never reached the estimator
+        self.states = np.empty(steps, dtype=object)
         n = len(controller.joints)
         self.rec = {k: np.zeros((steps, n)) for k in self.FIELDS}
         self.saturated = np.zeros((steps, n), dtype=bool)
@@ -106,11 +114,24 @@ class PositionStep:
         t_node = (stamp - self.origin) * 1e-9
         sp = self.trajectory.sample(t_node)
         est = None
+        status = EST_UNUSED
         if self.estimator is not None:
-            est = self.estimator.output(self.estimator.update(t_node, sample.position, sample.wrench))
+            if self.relayed is None or self.relayed(k, sample):
+                est = self.estimator.output(self.estimator.update(t_node, sample.position, sample.wrench))
+                used = np.array(self.controller.needs_estimate)
+                status = EST_OK if np.all(np.isfinite(est[used])) else EST_INVALID
+            else:  # the estimator never saw this sample's wrench: no estimate for it
+                status = EST_MISSING
         ff = self.model.gravity_torque(sample.position) if self.gravity_ff else self.zeros
-        outs = self.controller.update(sample.position, sample.velocity, sp.position, sp.velocity,
-                                      tau_est=est, tau_ff=ff, tau_ref=sp.torque)
+        if self.arm is None:
+            outs = self.controller.update(sample.position, sample.velocity, sp.position, sp.velocity,
+                                          tau_est=est, tau_ff=ff, tau_ref=sp.torque)
+        else:  # what the joint_controller node does with the sample (its stamp time, its estimate's status)
+            if not self.arm.needs_estimate:
+                status = EST_UNUSED
+            outs, sup = self.arm.update(SampleCheck(stamp * 1e-9, status), sample.position, sample.velocity,
+                                        sp.position, sp.velocity, tau_est=est, tau_ff=ff, tau_ref=sp.torque)
+            self.states[k] = sup.state
         command = np.array([o.command for o in outs])
         rec = self.rec
         self.t[k] = sample.time
@@ -127,17 +148,25 @@ class PositionStep:
 
     def record(self, answered: int) -> Record:
         """The Record of the first ``answered`` samples."""
-        return Record(self.t[:answered], *(self.rec[k][:answered] for k in self.FIELDS), self.saturated[:answered])
+        sup = None if self.arm is None else self.arm.supervisor
+        return Record(self.t[:answered], *(self.rec[k][:answered] for k in self.FIELDS), self.saturated[:answered],
+                      None if sup is None else self.states[:answered], () if sup is None else tuple(sup.detections))
 
 
 def run(sim, model, controller: ArmController, trajectory: Trajectory, duration: float,
         estimator: TorqueEstimator | None = None, gravity_ff: bool = True, q0=None, abort=None,
-        retare_after: float = 0.0) -> Record:
+        retare_after: float = 0.0, supervisor: Supervisor | None = None) -> Record:
     """``duration`` s of the position twin from rest at ``q0`` (default: the sim's initial positions).
 
     ``estimator``: the torque estimate of the laws that use one (default :func:`tare_estimator`,
     what the DDS experiments run); ``retare_after`` (s, 0 = never) is its parameter of that name.
     ``abort(k, sample, outputs)`` may return True to stop early (e.g. a diverging trial).
+    ``supervisor``: the joint_controller node's safety supervisor
+    (:func:`joint_controllers.config.supervisor`), stepped as the node steps it; None runs the bare laws
+    (tuning trials). A ``sim`` that relays the wrench through a fault injector
+    (:class:`experiments.fault_campaign.FaultySim`) tells which samples' wrench ft_estimator never gets
+    (dropped, re-stamped, or non-finite, which the ft_estimator node drops as malformed): their estimate
+    is missing, as over DDS.
     """
     cfg = sim.config
     sample = sim.reset(cfg.initial_positions if q0 is None else q0)
@@ -145,6 +174,13 @@ def run(sim, model, controller: ArmController, trajectory: Trajectory, duration:
     if estimator is None and any(controller.needs_estimate):
         estimator = tare_estimator(model, retare_after)
     steps = int(round(duration / cfg.control_period))
-    step = PositionStep(model, controller, trajectory, steps, estimator, gravity_ff, abort)
+    relayed = None
+    if hasattr(sim, "injector"):  # a FaultySim: steps[k] is what the injector did with sample k
+        def relayed(k: int, sample) -> bool:
+            st = sim.steps[k]
+            return not st.dropped and st.stamp == to_ns(sample.time) and bool(np.all(np.isfinite(st.wrench)))
+    if supervisor is not None:
+        supervisor.reset(0.0)
+    step = PositionStep(model, controller, trajectory, steps, estimator, gravity_ff, abort, supervisor, relayed)
     _, answered = closed_loop(sim, sample, step, steps)
     return step.record(answered)

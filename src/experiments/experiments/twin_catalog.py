@@ -38,7 +38,7 @@ def offline(name: str, controller: str, duration: float | None = None, gains_fil
     from experiments.plan import write_params
     from experiments.catalog import TorqueExperiment
     from experiments import twin
-    from joint_controllers.config import joint_configs, offline_values, trajectory_spec
+    from joint_controllers.config import joint_configs, offline_values, supervisor, trajectory_spec
     from joint_controllers.laws import ArmController
     from joint_controllers.trajectories import build
 
@@ -57,8 +57,10 @@ def offline(name: str, controller: str, duration: float | None = None, gains_fil
     traj = build(trajectory_spec(values), base, names, model)
     rec = twin.run(sim_, model, ArmController(joint_configs(values, model)), traj,
                       duration or exp.duration, gravity_ff=bool(values["gravity_feedforward"]),
-                      retare_after=float(plan.params["ft_estimator"].get("retare_after", 0.0)))
-    out = {"wall_s": time.time() - t0, "cpu_s": time.process_time() - c0, "samples": int(rec.t.size)}
+                      retare_after=float(plan.params["ft_estimator"].get("retare_after", 0.0)),
+                      supervisor=supervisor(values, model))
+    out = {"wall_s": time.time() - t0, "cpu_s": time.process_time() - c0, "samples": int(rec.t.size),
+           "supervisor": [list(d) for d in rec.detections]}
     if isinstance(exp, TorqueExperiment):
         j = names.index(exp.joints[0])
         for k, v in metrics.torque_tracking(rec.tau_des[:, j], rec.transmitted[:, j]).items():

@@ -7,10 +7,12 @@ Per-joint arrays (``effort_limits``, ``integral_limits``) are in URDF joint orde
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from basesense_ros.param_spec import Param, flatten
-from joint_controllers import laws, outer_loop
+from joint_controllers import laws, outer_loop, supervisor as sv
 from joint_controllers.laws import GAIN_RANGES, Gains, JointConfig
 from joint_controllers.trajectories import TYPES, TrajectorySpec
 
@@ -70,7 +72,70 @@ def base_params() -> list[Param]:
               "stamped at or after it has arrived (one naming no joints just marks how far the stream has "
               "come), so a sender that streams ahead is followed the same way whatever the machine load; "
               "if the sender stops, so does the loop"),
+    ] + supervisor_params()
+
+
+def supervisor_params() -> list[Param]:
+    """The ``supervisor.*`` parameters (:mod:`joint_controllers.supervisor`), shared by joint_controller and
+    force_controller; they act from the next sample."""
+    d = sv.SupervisorConfig()
+    react = "reaction: degrade (torque loop off, fallback law), stop (latched safe stop) or off"
+    return [
+        Param("supervisor.enabled", d.enabled, "run the safety supervisor's triggers (the emergency stop "
+              "works either way)"),
+        Param("supervisor.estimate_periods", d.estimate_periods, "consecutive samples whose torque estimate is "
+              "missing or invalid (every effort NaN) before the estimate fault", 1, 1000),
+        Param("supervisor.max_sample_age", d.max_sample_age, "a sample older than this (the newest sample's stamp "
+              "minus its own: realtime mode) is never commanded and stops the loop; 0 = off", 0.0, 3600.0,
+              unit="s"),
+        Param("supervisor.saturation_time", d.saturation_time, "net time a joint's command sits at its effort "
+              "limit (up while saturated, down while not) before the saturation / limit-cycle fault", 0.0, 3600.0,
+              unit="s"),
+        Param("supervisor.tracking_limit", d.tracking_limit, "|desired - measured| position of any joint above this is the "
+              "tracking fault (0 = off)", 0.0, 1e3, unit="rad"),
+        Param("supervisor.limit_margin", d.limit_margin, "a joint within this of a URDF position limit is the joint-limit "
+              "fault (0 = off)", 0.0, 10.0, unit="rad"),
+        Param("supervisor.on_estimate", d.on_estimate, f"estimate fault {react}", choices=sv.REACTIONS),
+        Param("supervisor.on_saturation", d.on_saturation, f"saturation fault {react}", choices=sv.REACTIONS),
+        Param("supervisor.on_stale_sample", d.on_stale_sample, f"stale-sample fault {react}", choices=sv.REACTIONS),
+        Param("supervisor.on_tracking", d.on_tracking, f"tracking fault {react}", choices=sv.REACTIONS),
+        Param("supervisor.on_joint_limit", d.on_joint_limit, f"joint-limit fault {react}", choices=sv.REACTIONS),
+        Param("supervisor.stop_mode", d.stop_mode, "stopped: hold = hold the position on the fallback law (IEC "
+              "60204-1 category 2); zero = hold for zero_after, then ramp the effort to zero (category 1, for "
+              "an arm whose brakes take over)", choices=sv.STOP_MODES),
+        Param("supervisor.transfer_time", d.transfer_time, "the torque integral (and a zero stop's effort) ramps "
+              "linearly to zero over this, so switching the loop off makes no bump", 0.0, 60.0, unit="s"),
+        Param("supervisor.zero_after", d.zero_after, "stop_mode zero: time held before the effort ramps to zero",
+              0.0, 3600.0, unit="s"),
+        Param("supervisor.rearm_window", d.rearm_window, "a degraded loop re-arms itself after this long with "
+              "every estimate valid and no joint saturated; 0 = only by ~/rearm (a stop always needs ~/rearm)",
+              0.0, 3600.0, unit="s"),
     ]
+
+
+def supervisor_config(values: dict, period: float | None = None) -> sv.SupervisorConfig:
+    """The SupervisorConfig of the ``supervisor.*`` values (``period``: the control period, default
+    ``control_period``)."""
+    return sv.SupervisorConfig(
+        enabled=bool(values["supervisor.enabled"]),
+        period=float(values["control_period"] if period is None else period),
+        estimate_periods=int(values["supervisor.estimate_periods"]),
+        max_sample_age=float(values["supervisor.max_sample_age"]),
+        saturation_time=float(values["supervisor.saturation_time"]),
+        tracking_limit=float(values["supervisor.tracking_limit"]) or math.inf,
+        limit_margin=float(values["supervisor.limit_margin"]),
+        on_estimate=values["supervisor.on_estimate"], on_saturation=values["supervisor.on_saturation"],
+        on_stale_sample=values["supervisor.on_stale_sample"], on_tracking=values["supervisor.on_tracking"],
+        on_joint_limit=values["supervisor.on_joint_limit"], stop_mode=values["supervisor.stop_mode"],
+        transfer_time=float(values["supervisor.transfer_time"]), zero_after=float(values["supervisor.zero_after"]),
+        rearm_window=float(values["supervisor.rearm_window"]))
+
+
+def supervisor(values: dict, model, period: float | None = None) -> sv.Supervisor:
+    """A :class:`~joint_controllers.supervisor.Supervisor` of the values on ``model``'s joints and position
+    limits (URDF order)."""
+    return sv.Supervisor(supervisor_config(values, period), model.joint_names,
+                         [j.lower for j in model.joints], [j.upper for j in model.joints])
 
 
 def default_gains(model, period: float, delay: int) -> list[Gains]:
