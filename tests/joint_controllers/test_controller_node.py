@@ -217,3 +217,54 @@ def test_a_missing_estimate_times_out_with_the_integral_held_and_a_late_one_is_i
     rig.est(16 * MS, [2.0] * 5)
     assert rig.answered(3)
     assert rig.cmds[2].data[0] == pytest.approx(1.0 + 50 * 0.008 * (1.0 - 2.0)), "integrates again"
+
+
+@pytest.mark.parametrize("rig", [(167, {**TORQUE, "supervisor.estimate_periods": 2})], indirect=True)
+def test_supervisor_invalid_estimate_degrades_latched_state_topic_emergency_stop_and_rearm(rig):
+    from diagnostic_msgs.msg import DiagnosticStatus
+    from rclpy.qos import DurabilityPolicy
+    from std_srvs.srv import Trigger
+
+    def call(name):
+        cli = rig.probe.create_client(Trigger, f"/joint_controller/{name}")
+        assert cli.wait_for_service(timeout_sec=5.0)
+        fut = cli.call_async(Trigger.Request())
+        assert rig.spin_until(fut.done)
+        return fut.result()
+
+    rig.js(0, Q0)
+    rig.est(0, [0.0] * 5)
+    assert rig.answered(1)
+    q = Q0 + [-0.01, 0, 0, 0, 0]
+    for k in (1, 2):  # every effort NaN: ft_estimator's mark of an invalid estimate, answered, never used
+        rig.js(k * 8 * MS, q)
+        rig.est(k * 8 * MS, [math.nan] * 5)
+        assert rig.answered(k + 1)
+        assert rig.cmds[k].data[0] == pytest.approx(1.0), "tau_des alone: integral held, the NaN not used"
+    assert rig.node.arm.supervisor.state == "degraded" and rig.node.dropped == 0
+    rig.js(24 * MS, q)  # the torque loop is off: answered without waiting for its estimate
+    assert rig.answered(4) and rig.cmds[3].data[0] == pytest.approx(1.0)
+    states = []
+    qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    rig.probe.create_subscription(DiagnosticStatus, "/joint_controller/safety_state", states.append, qos)
+    assert rig.spin_until(lambda: states), "transient local: a late subscriber gets the state"
+    values = {kv.key: kv.value for kv in states[-1].values}
+    assert states[-1].level == b"\x02" and values["state"] == "degraded" and values["trigger"] == "estimate"
+    assert values["since"] == "0.016000" and "estimate invalid for 2 periods" in values["reason"]
+    for k in (4, 5):
+        rig.js(k * 8 * MS, q)
+        rig.est(k * 8 * MS, [0.0] * 5)  # good estimates again: the fault stays latched
+    assert rig.answered(6) and rig.node.arm.supervisor.state == "degraded"
+    assert call("emergency_stop").success
+    assert rig.spin_until(lambda: {kv.key: kv.value for kv in states[-1].values}["state"] == "stopped")
+    rig.js(6 * 8 * MS, q + [0.02, 0, 0, 0, 0])  # held where the stop began (q of the first stopped sample)
+    rig.js(7 * 8 * MS, q)
+    assert rig.answered(8) and rig.cmds[7].data[0] == pytest.approx(100 * 0.02)
+    res = call("rearm")
+    assert res.success and "cleared" in res.message
+    assert rig.spin_until(lambda: {kv.key: kv.value for kv in states[-1].values}["state"] == "running")
+    rig.js(8 * 8 * MS, q)  # running again: waits for its estimate; trajectory restarted at q
+    rig.spin(0.3)
+    assert len(rig.cmds) == 8
+    rig.est(8 * 8 * MS, [0.0] * 5)
+    assert rig.answered(9) and rig.cmds[8].data[0] == pytest.approx(0.0)

@@ -59,8 +59,11 @@ def offline(name: str, controller: str, duration: float | None = None, gains_fil
                       duration or exp.duration, gravity_ff=bool(values["gravity_feedforward"]),
                       retare_after=float(plan.params["ft_estimator"].get("retare_after", 0.0)),
                       supervisor=supervisor(values, model))
+    # the safety supervisor's transitions (0 in a fault-free run: no false stop)
     out = {"wall_s": time.time() - t0, "cpu_s": time.process_time() - c0, "samples": int(rec.t.size),
-           "supervisor": [list(d) for d in rec.detections]}
+           "supervisor_faults": float(len(rec.detections))}
+    if rec.detections:
+        out["supervisor_first_fault_t"] = float(rec.detections[0][0])
     if isinstance(exp, TorqueExperiment):
         j = names.index(exp.joints[0])
         for k, v in metrics.torque_tracking(rec.tau_des[:, j], rec.transmitted[:, j]).items():

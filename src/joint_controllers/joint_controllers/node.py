@@ -47,6 +47,21 @@ desired torque's position hold), measured position (rad), error θ_d − θ (rad
 tau_des (N·m: the outer-loop output, or the desired torque of torque_tracking) and tau_est (N·m,
 NaN when the joint's law does not use the estimate). Index: 1 + 6·joint + field.
 
+SAFETY SUPERVISOR (:mod:`joint_controllers.supervisor`, README "Controller safety supervisor"): every
+sample is answered through :class:`~joint_controllers.supervisor.SupervisedArm` (running -> degraded ->
+stopped, latched). An estimate whose efforts are NaN (ft_estimator's mark of an implausible wrench) is
+an *invalid* estimate for its stamp: the sample is answered (integral held, never with the NaN), not
+dropped. Once the torque loops are off (degraded, stopped) samples no longer wait for their estimate.
+A sample older than ``supervisor.max_sample_age`` (the newest joint_states stamp minus its own; only
+in realtime mode can it be > 0) is never commanded: it stops the loop, and the fresh samples after it
+are answered with the hold. Services ``~/emergency_stop`` and ``~/rearm`` (std_srvs/Trigger; after a
+re-arm the laws and the trajectory restart from where the arm is, as after a time-source restart).
+The state is on ``~/safety_state`` (diagnostic_msgs/DiagnosticStatus, reliable, transient local, so a
+late subscriber gets the current state; node-private so it never clashes with arm_sim's
+``safety_state``): level 0 OK / 2 ERROR, message = the reason, values ``state``, ``reason``,
+``since`` (s, the stamp of the sample the state changed on), ``trigger``, ``faults``, ``stop_mode``;
+the diagnostics carry the same at ERROR until reset.
+
 Parameters: see joint_controllers.config (``ros2 param describe`` shows ranges and units). Changes
 through the parameter services take effect on the next sample; invalid values are refused with the
 reason (which parameter, which value, the accepted range).
@@ -59,9 +74,10 @@ import time
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+from std_srvs.srv import Trigger
 
 from arm_description import urdf_path
 from arm_description.model import ArmModel
@@ -70,8 +86,10 @@ from basesense_ros.lockstep import Lockstep
 from basesense_ros.params import ParamSet
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
-from joint_controllers.config import base_params, joint_configs, robot_params, trajectory_spec
+from joint_controllers.config import base_params, joint_configs, robot_params, supervisor, trajectory_spec
 from joint_controllers.laws import ArmController
+from joint_controllers.supervisor import (EST_INVALID, EST_MISSING, EST_OK, EST_UNUSED, RUNNING, SampleCheck,
+                                          SupervisedArm)
 from joint_controllers.trajectories import SetpointStream, build
 
 FIELDS = ("desired", "actual", "error", "command", "tau_des", "tau_est")
@@ -91,6 +109,10 @@ class JointControllerNode(Node):
         self.order = list(self.params["joint_order"])
         self.to_order = np.array([self.names.index(n) for n in self.order])
         self.controller = ArmController(joint_configs(self.params.values, self.model))
+        self.arm = SupervisedArm(self.controller, supervisor(self.params.values, self.model))
+        self.newest_ns = None  # the newest joint_states stamp received (the age of a sample is from it)
+        self.pending: set[int] = set()  # stamps received and not answered yet
+        self.stale_skipped = 0  # samples never commanded: older than supervisor.max_sample_age
         self.spec = trajectory_spec(self.params.values)
         self.trajectory = None
         self.last_sp = None  # the last setpoint used
@@ -109,6 +131,10 @@ class JointControllerNode(Node):
         self.pub_cmd = self.create_publisher(Float64MultiArray, "effort_command", qos)
         self.pub_state = self.create_publisher(Float64MultiArray, "controller_state", qos)
         self.pub_diag = self.create_publisher(DiagnosticArray, "diagnostics", 10)
+        self.pub_safety = self.create_publisher(DiagnosticStatus, "~/safety_state", QoSProfile(
+            depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self.create_service(Trigger, "~/emergency_stop", self._srv_emergency_stop)
+        self.create_service(Trigger, "~/rearm", self._srv_rearm)
         self.create_subscription(JointState, "joint_states", self._on_joint_states, qos)
         self.create_subscription(JointState, ESTIMATE, self._on_estimate, qos)
         self.create_subscription(JointState, "joint_setpoint", self._on_setpoint,
@@ -119,6 +145,7 @@ class JointControllerNode(Node):
         self.get_logger().info(f"joint_controller: {self.params['robot']} laws {laws}, trajectory "
                                f"{self.spec.type} on {list(self.spec.joints) if self.spec.type != 'setpoint' else 'joint_setpoint'}, period "
                                f"{self.params['control_period'] * 1e3:g} ms")
+        self._publish_safety()
 
     # ------------------------------------------------------------ parameters
     def _on_change(self, changes: dict) -> None:
@@ -138,8 +165,10 @@ class JointControllerNode(Node):
                 trajectory = build(spec, base, self.names, self.model)  # ValueError with the reason
             elif spec.type != "circle":  # no start configuration yet: check the spec on a probe
                 build(spec, np.zeros(len(self.names)), self.names, self.model)
+        sup = supervisor(values, self.model)  # ValueError with the reason
         for i, c in enumerate(configs):
             self.controller.configure(i, c)
+        self.arm.supervisor.config = sup.config
         self.spec, self.trajectory = spec, trajectory
 
     # ------------------------------------------------------------ input
@@ -167,8 +196,32 @@ class JointControllerNode(Node):
                 self.get_logger().warn(f"joint_states arrive every {dt * 1e3:.3f} ms but control_period is "
                                        f"{self.params['control_period'] * 1e3:.3f} ms: the discrete laws use "
                                        "control_period", throttle_duration_sec=5.0)
-        self._answer_all(self.lockstep.require([ESTIMATE] if any(self.controller.needs_estimate) else []))
-        self._step("joint_states", stamp, self.lockstep.offer("joint_states", stamp, (q, v), time.monotonic()))
+        self._answer_all(self.lockstep.require(self._needs()))
+        step = self.lockstep.offer("joint_states", stamp, (q, v), time.monotonic())
+        if step.restarted:  # a new run: ages count from its samples
+            self.newest_ns, self.pending = None, set()
+        if not step.warning:
+            self.newest_ns = stamp if self.newest_ns is None else max(self.newest_ns, stamp)
+            self.pending.add(stamp)
+        self._step("joint_states", stamp, step)
+        self._check_stale()
+
+    def _needs(self) -> list[str]:
+        """The inputs a sample waits for: the estimate while a torque loop may use it."""
+        return [ESTIMATE] if self.arm.needs_estimate else []
+
+    def _age(self, stamp: int) -> float:
+        return 0.0 if self.newest_ns is None else max(0.0, (self.newest_ns - stamp) * 1e-9)
+
+    def _check_stale(self) -> None:
+        """Realtime: a sample still waiting while newer ones came in for longer than max_sample_age
+        stops the loop now (it no longer waits for the estimate), rather than at its estimate_timeout."""
+        limit = self.arm.supervisor.config.max_sample_age
+        if limit > 0 and self.pending and self._age(min(self.pending)) > limit:
+            stamp = min(self.pending)
+            self.arm.supervisor.stale(stamp * 1e-9, self._age(stamp))
+            self._safety_changed()
+            self._release()
 
     def _on_estimate(self, msg: JointState) -> None:
         stamp = m.stamp_ns(msg.header.stamp)
@@ -176,9 +229,7 @@ class JointControllerNode(Node):
         if not need:
             return  # nobody uses it
         try:
-            part = m.select(msg, "effort", need)
-            if not np.all(np.isfinite(part)):
-                raise ValueError(f"effort holds non-finite values {part.tolist()}")
+            part = m.select(msg, "effort", need)  # non-finite = invalid estimate: answered, never used
         except ValueError as err:
             self._warn(f"dropped estimated_joint_torque at {stamp * 1e-9:.6f} s: {err}")
             return
@@ -195,17 +246,24 @@ class JointControllerNode(Node):
                                    "controllers and trajectory")
             self._restart()
         if step.lost:
+            self.pending.difference_update(step.lost)
             self.get_logger().warn(f"{len(step.lost)} joint_states samples never answered (a later one had its "
                                    "estimate first)", throttle_duration_sec=1.0)
         self._answer_all(step.answers)
 
     def _answer_all(self, answers) -> None:
-        uses_estimate = any(self.controller.needs_estimate)
         for a in answers:
+            self.pending.discard(a.stamp)
             q, v = a.sample
             if v is None:  # backward difference of the positions received
                 v = np.zeros_like(q) if a.previous is None else (q - a.previous[0]) / self.params["control_period"]
-            self._answer(a.stamp, q, v, a.inputs.get(ESTIMATE) if uses_estimate else None, hold=bool(a.missing))
+            self._answer(a.stamp, q, v, a.inputs.get(ESTIMATE), hold=bool(a.missing))
+        if answers:
+            self._release()
+
+    def _release(self) -> None:
+        """Answer the samples that no longer wait (the torque loops went off: no estimate needed)."""
+        self._answer_all(self.lockstep.require(self._needs()))
 
     def _on_setpoint(self, msg: JointState) -> None:
         if self.spec.type != "setpoint":
@@ -255,6 +313,7 @@ class JointControllerNode(Node):
                                    "(is ft_estimator running? it may have missed this sample)",
                                    throttle_duration_sec=1.0)
         self._answer_all(answers)
+        self._check_stale()
 
     def _answer_awaiting(self) -> None:
         for stamp in sorted(s for s in self.awaiting if self.stream_ns is not None and s <= self.stream_ns):
@@ -263,11 +322,19 @@ class JointControllerNode(Node):
     def _restart(self) -> None:
         self.awaiting.clear()
         self.stream_ns = None
-        self.controller.reset()
+        self.arm.reset()
         self.t0 = self.base = self.trajectory = self.last_stamp = None
+        self._safety_changed()
 
     # ------------------------------------------------------------ control
     def _answer(self, stamp: int, q: np.ndarray, v: np.ndarray, est, hold: bool = False) -> None:
+        age = self._age(stamp)
+        limit = self.arm.supervisor.config.max_sample_age
+        if limit > 0 and age > limit:  # never command a stale sample: stop, answer the fresh ones
+            self.stale_skipped += 1
+            self.arm.supervisor.stale(stamp * 1e-9, age)
+            self._safety_changed()
+            return
         if (self.params["trajectory.setpoint.wait"] and self.spec.type == "setpoint"
                 and (self.stream_ns is None or stamp > self.stream_ns)):
             self.awaiting[stamp] = (q, v, est, hold)  # answered once the setpoint stream reaches it
@@ -295,13 +362,70 @@ class JointControllerNode(Node):
             last = self.last_sp
             sp = type(last)(last.position, np.zeros_like(last.velocity), last.torque)
         ff = self.model.gravity_torque(q) if self.params["gravity_feedforward"] else np.zeros(len(q))
-        outs = self.controller.update(q, v, sp.position, sp.velocity, tau_est=est, tau_ff=ff, tau_ref=sp.torque,
-                                      hold_integral=hold)
+        used = np.array(self.controller.needs_estimate)
+        if not self.arm.needs_estimate:
+            status = EST_UNUSED
+        elif est is None:
+            status = EST_MISSING
+        else:
+            status = EST_OK if np.all(np.isfinite(est[used])) else EST_INVALID
+        outs, _ = self.arm.update(SampleCheck(stamp * 1e-9, status, age), q, v, sp.position, sp.velocity,
+                                  tau_est=est, tau_ff=ff, tau_ref=sp.torque)
         command = np.array([o.command for o in outs])
         self.pub_cmd.publish(m.multiarray(command[self.to_order], label="joint_order"))
         self.last_stamp = stamp
         self.answered += 1
         self.pub_state.publish(self._state_msg(stamp, sp, q, outs, est))
+        self._safety_changed()
+
+    # ------------------------------------------------------------ safety
+    def _safety_changed(self) -> None:
+        """After every supervisor input: publish a changed state, log it, and stop waiting for the
+        estimate once the torque loops are off."""
+        sup = self.arm.supervisor
+        if not sup.changed:
+            return
+        sup.changed = False
+        st = sup.status
+        if st.state == RUNNING:
+            self.get_logger().info(f"safety: {st.state}: {st.reason}")
+        else:
+            self.get_logger().error(f"safety: {st.state}: {st.reason}")
+        self._publish_safety()
+        self._publish_diagnostics()
+
+    def _safety_status(self) -> DiagnosticStatus:
+        st = self.arm.supervisor.status
+        return DiagnosticStatus(
+            level=bytes([st.level]), name=self.get_fully_qualified_name(), message=st.reason,
+            hardware_id=self.params["robot"],
+            values=[KeyValue(key="state", value=st.state), KeyValue(key="reason", value=st.reason),
+                    KeyValue(key="since", value=f"{st.since:.6f}"), KeyValue(key="trigger", value=st.trigger),
+                    KeyValue(key="faults", value=str(st.faults)),
+                    KeyValue(key="stop_mode", value=self.arm.supervisor.config.stop_mode)])
+
+    def _publish_safety(self) -> None:
+        self.pub_safety.publish(self._safety_status())
+
+    def _now(self) -> float:
+        return 0.0 if self.last_stamp is None else self.last_stamp * 1e-9
+
+    def _srv_emergency_stop(self, request, response):
+        response.message = self.arm.supervisor.emergency_stop(self._now(), "emergency stop (~/emergency_stop)")
+        response.success = True
+        self._safety_changed()
+        self._release()
+        return response
+
+    def _srv_rearm(self, request, response):
+        response.success, response.message = self.arm.rearm(self._now())
+        if response.success:  # the laws and the trajectory start again from where the arm is
+            self.awaiting.clear()
+            self.stream_ns = None
+            self.t0 = self.base = self.trajectory = None
+        self._safety_changed()
+        self._release()
+        return response
 
     def _state_msg(self, stamp, sp, q, outs, est) -> Float64MultiArray:
         n = len(self.order)
@@ -328,11 +452,19 @@ class JointControllerNode(Node):
         if self.timeouts:
             status.level = DiagnosticStatus.WARN
             status.message += f", {self.timeouts} samples answered without their estimate (timeout)"
+        if self.stale_skipped:
+            status.message += f", {self.stale_skipped} stale samples never commanded"
+        st = self.arm.supervisor.status
+        if st.state != RUNNING:  # latched until ~/rearm
+            status.level = DiagnosticStatus.ERROR
+            status.message = f"{st.state}: {st.reason}; " + status.message
         status.values = [KeyValue(key="answered", value=str(self.answered)),
                          KeyValue(key="estimate_timeouts", value=str(self.timeouts)),
                          KeyValue(key="last_stamp", value="" if self.last_stamp is None else f"{self.last_stamp * 1e-9:.6f}"),
                          KeyValue(key="laws", value=",".join(c.law for c in self.controller.configs)),
-                         KeyValue(key="late_setpoints", value=str(self.late_setpoints))]
+                         KeyValue(key="late_setpoints", value=str(self.late_setpoints)),
+                         KeyValue(key="safety_state", value=st.state), KeyValue(key="safety_reason", value=st.reason),
+                         KeyValue(key="safety_since", value=f"{st.since:.6f}")]
         self.pub_diag.publish(DiagnosticArray(status=[status]))
 
 

@@ -220,6 +220,12 @@ class Supervisor:
         self.detections.append((t, "emergency_stop", STOPPED))
         return f"stopped at t = {t:.3f} s: {'holding position' if self.config.stop_mode == 'hold' else 'zero effort'}"
 
+    def stale(self, t: float, age: float) -> None:
+        """The ``stale_sample`` trigger: a sample of time ``t`` is ``age`` s old (> ``max_sample_age``)."""
+        c = self.config
+        self._fault(t, "stale_sample", c.on_stale_sample, f"sample answered {age:.3f} s old > "
+                    f"max_sample_age {c.max_sample_age:g} s")
+
     def rearm(self, t: float) -> tuple[bool, str]:
         """Clear a latched fault: back to running (the caller restarts its laws). (success, what happened)."""
         s = self.status
@@ -246,8 +252,7 @@ class Supervisor:
         else:
             self._bad = 0
         if c.max_sample_age > 0 and check.age > c.max_sample_age:
-            self._fault(t, "stale_sample", c.on_stale_sample, f"sample answered {check.age:.3f} s old > "
-                        f"max_sample_age {c.max_sample_age:g} s")
+            self.stale(t, check.age)
         margin = np.broadcast_to(np.asarray(c.limit_margin, float), self.lower.shape)
         if check.q is not None and np.any(margin > 0):
             q = np.asarray(check.q, float)
