@@ -251,7 +251,7 @@ def test_node_answers_each_sample_once_when_all_three_inputs_arrived(rig):
     assert rig.answered(2)
     rig.js(1, Q0)  # repeated stamp
     rig.js(2, Q0[:4], names=NAMES[:4])  # a joint missing
-    rig.est(2, [math.nan] * 5)  # non-finite
+    rig.est(2, [0.0] * 4)  # five names, four values (all-NaN is no error: ft_estimator's invalid mark)
     rig.spin(0.4)
     assert len(rig.cmds) == 2 and rig.node.dropped == 3
     # force phase (tare = 2 samples): u = ff + tau_des + K_int T (tau_des - tau_est), tau_des = J^T f d

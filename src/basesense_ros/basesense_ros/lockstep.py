@@ -74,6 +74,11 @@ class Lockstep:
         """Samples received and not answered yet."""
         return self.join.waiting
 
+    @property
+    def oldest_waiting(self) -> int | None:
+        """The stamp (ns) of the oldest sample received and not answered yet, or None."""
+        return self.join.oldest()
+
     def require(self, inputs: Iterable[str]) -> list[Answer]:
         """Make ``inputs`` the ones a sample waits for; returns the samples this completes."""
         return self._answers(self.join.require(inputs))

@@ -133,6 +133,11 @@ class StampJoin:
         """Samples held, waiting for their required streams."""
         return len(self._streams[self.sample].stamps)
 
+    def oldest(self) -> int | None:
+        """The stamp of the oldest sample held (waiting for its required streams), or None."""
+        stamps = self._streams[self.sample].stamps
+        return stamps[0] if stamps else None
+
     def holds(self, stream: str, stamp: int) -> bool:
         """True if ``stream`` holds a message stamped ``stamp``."""
         return stamp in self._streams[stream].held

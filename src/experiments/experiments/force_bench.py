@@ -40,6 +40,7 @@ from force_control.laws import ForceTask
 from force_control.safety import ContactSupervisor
 from force_control.schedules import LadderSchedule, StepSchedule
 from joint_controllers.outer_loop import design, effective_inertia
+from joint_controllers.supervisor import SupervisorConfig
 
 THESIS_Q0 = (0.0, 0.0, math.pi / 2, 0.0, 0.0)
 
@@ -240,7 +241,7 @@ class BenchStep:
 
 
 def run(bench: Bench, cycle: ForceCycle, schedule, duration: float, supervisor: ContactSupervisor | None = None,
-        abort=None, estimate_tare: str = "mean") -> ForceRun:
+        abort=None, estimate_tare: str = "mean", guard: SupervisorConfig | None = None) -> ForceRun:
     """``duration`` s of closed loop from rest at q0 touching the surface.
 
     First ``TARE_TIME`` s of tare phase (the force joint on its gravity feed-forward alone, the others
@@ -254,6 +255,9 @@ def run(bench: Bench, cycle: ForceCycle, schedule, duration: float, supervisor: 
     ``estimate_tare``: the W_tare of the torque estimate, ``"mean"`` (the tare above) or ``"first"``
     (the wrench of the very first sample: what ft_estimator's ``tare`` mode does over DDS, so the
     offline run is the same computation as a lockstep run of the force_controller node).
+
+    ``guard``: the controllers' safety supervisor the session runs (:mod:`joint_controllers.supervisor`);
+    default the force_controller node's default (``supervisor.*`` parameters at their defaults).
     """
     if estimate_tare not in ("mean", "first"):
         raise ValueError(f"estimate_tare = '{estimate_tare}' is not one of ['mean', 'first']")
@@ -262,7 +266,8 @@ def run(bench: Bench, cycle: ForceCycle, schedule, duration: float, supervisor: 
     config = SessionConfig(law=cycle.name, gains={}, task=bench.task, effort_limits=tuple(bench.effort),
                            period=bench.period, schedule=schedule,
                            hold_gains=tuple((o.kp, o.kd) for o in bench.outer),
-                           hold_positions=tuple(bench.q0), tare_time=TARE_TIME)
+                           hold_positions=tuple(bench.q0), tare_time=TARE_TIME,
+                           supervisor=SupervisorConfig(period=bench.period) if guard is None else guard)
     session = ForceSession(bench.model, config, cycle=cycle)
     steps = int(round(duration / bench.period))
     step = BenchStep(bench, session, steps, estimate_tare, abort)

@@ -18,13 +18,14 @@ from force_control.laws import POLE_ON, ForceTask
 from force_control.safety import STOP_ACTIONS, SafetyLimits
 from force_control.schedules import SCHEDULES, ConstantSchedule, StaircaseSchedule, StepSchedule
 from force_control.session import SessionConfig
+from joint_controllers.config import supervisor_config, supervisor_params
 from joint_controllers.outer_loop import design, effective_inertia
 
 # the gains each law reads (force_control.cycle.make_law); the others are ignored
 LAW_GAINS = {"integral": ("k_int",), "damping": ("k_int", "damping"), "pole": ("k_int", "pole", "pole_on"),
              "explicit": ("k_int", "blend", "pole", "damping"), "implicit_pd": ("kp", "kd"),
              "implicit_torque": ("kp", "kd", "k_int")}
-LIVE = ("force.", "safety.", "gravity_feedforward", "estimate_timeout")  # act from the next sample
+LIVE = ("force.", "safety.", "supervisor.", "gravity_feedforward", "estimate_timeout")  # act from the next sample
 
 
 def _sizes(value):
@@ -101,7 +102,7 @@ def base_params() -> list[Param]:
         Param("safety.in_contact_at_start", False, "count contact as established from the start"),
         Param("safety.stop_action", "zero", "while stopped: zero = feed-forward only, hold = last command",
               choices=STOP_ACTIONS),
-    ]
+    ] + supervisor_params()
 
 
 def robot_params(model) -> list[Param]:
@@ -201,4 +202,5 @@ def session_config(values: dict, model, q_start, rule=None) -> SessionConfig:
         effort_limits=tuple(float(x) for x in values["effort_limits"]), period=period, schedule=schedule(values),
         hold_gains=rule, hold_positions=None if values["hold.at_first_sample"] else tuple(q_hold.tolist()),
         tare_time=values["tare_time"], contact=contact, limits=safety(values), k_env=values["k_env"],
+        supervisor=supervisor_config(values),
         outer=rule[joint], gravity_feedforward=values["gravity_feedforward"])

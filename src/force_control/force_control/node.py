@@ -25,6 +25,16 @@ f_meas (N, base-sensor contact estimate along the surface normal), command (N·m
 (N·m), tau_est (N·m, the task joint's estimate used), q (rad, task joint encoder), stopped (1 after a
 safety stop), limited (1 when the command was clipped at safety.torque_limit).
 
+SAFETY SUPERVISOR (:mod:`joint_controllers.supervisor` inside the session, README "Controller safety
+supervisor"): an estimate whose efforts are NaN (ft_estimator's mark of an implausible wrench) is an
+invalid input for its stamp, answered (the force law not stepped on it), not dropped; a sample
+answered without its wrench or estimate (timeout) counts as missing. Once the force task is off
+(degraded / stopped: the task joint held) samples no longer wait for their inputs; a sample older than
+``supervisor.max_sample_age`` (realtime) is never commanded. ``~/emergency_stop`` and ``~/rearm``
+(std_srvs/Trigger; a re-arm starts the force task again with a new tare), the state on
+``~/safety_state`` (diagnostic_msgs/DiagnosticStatus, transient local; values state, reason, since,
+trigger, faults, stop_mode, as joint_controller's) and in the diagnostics at ERROR until reset.
+
 Parameters: :mod:`force_control.config` (``basesense param describe`` shows ranges and
 units). ``force.*``, ``safety.*``, ``gravity_feedforward`` and ``estimate_timeout`` act from the next
 sample; the law, gains, task, contact and hold parameters are checked when set (an invalid
@@ -42,8 +52,10 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+from std_srvs.srv import Trigger
 
 from arm_description import urdf_path
 from arm_description.model import ArmModel
@@ -54,6 +66,8 @@ from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
 from force_control import config as fc
 from force_control.session import ForceSession
+from joint_controllers.config import supervisor_config
+from joint_controllers.supervisor import EST_INVALID, EST_MISSING, EST_OK, RUNNING, Supervisor
 
 STATE_FIELDS = ("stamp", "phase", "t", "f_des", "f_meas", "command", "tau_des", "tau_est", "q", "stopped", "limited")
 JOINT_STATES, WRENCH, ESTIMATE = "joint_states", "base_wrench", "estimated_joint_torque"
@@ -78,11 +92,8 @@ def parse_wrench(msg: WrenchStamped) -> np.ndarray:
 
 
 def parse_estimate(msg: JointState, names: list[str]) -> np.ndarray:
-    """The estimated torques of ``names`` [N·m]; ValueError naming the problem."""
-    tau = m.select(msg, "effort", names)
-    if not np.all(np.isfinite(tau)):
-        raise ValueError(f"estimated_joint_torque.effort holds non-finite values {tau.tolist()}")
-    return tau
+    """The estimated torques of ``names`` [N·m] (NaN: marked invalid); ValueError naming the problem."""
+    return m.select(msg, "effort", names)  # non-finite: an invalid estimate, answered and never used
 
 
 class ForceControllerNode(Node):
@@ -110,10 +121,18 @@ class ForceControllerNode(Node):
         self.dropped = 0
         self.timeouts = 0
         self.stop_reason = ""
+        self.newest_ns = None
+        self.stale_skipped = 0
+        #: the supervisor between sessions (before the first sample, after a failed start): e-stop only
+        self.idle_guard = Supervisor(supervisor_config(self.params.values), self.names)
         qos = loop_qos()
         self.pub_cmd = self.create_publisher(Float64MultiArray, "effort_command", qos)
         self.pub_state = self.create_publisher(Float64MultiArray, "force_state", qos)
         self.pub_diag = self.create_publisher(DiagnosticArray, "diagnostics", 10)
+        self.pub_safety = self.create_publisher(DiagnosticStatus, "~/safety_state", QoSProfile(
+            depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self.create_service(Trigger, "~/emergency_stop", self._srv_emergency_stop)
+        self.create_service(Trigger, "~/rearm", self._srv_rearm)
         self.create_subscription(JointState, JOINT_STATES, self._on_joint_states, qos)
         self.create_subscription(WrenchStamped, WRENCH, self._on_wrench, qos)
         self.create_subscription(JointState, ESTIMATE, self._on_estimate, qos)
@@ -122,6 +141,7 @@ class ForceControllerNode(Node):
         self.get_logger().info(f"force_controller: {self.params['robot']} {self.params['task.joint']} law "
                                f"{self.params['law']} gains {fc.law_gains(self.params.values)}, schedule "
                                f"{self.params['force.schedule']}, period {self.params['control_period'] * 1e3:g} ms")
+        self.pub_safety.publish(self._safety_status())
 
     # ------------------------------------------------------------ parameters
     def _probe_q(self, values: dict) -> np.ndarray:
@@ -154,6 +174,8 @@ class ForceControllerNode(Node):
             self.session.set_schedule(fc.schedule(values))
             self.session.set_limits(fc.safety(values))
             self.session.config = replace(self.session.config, gravity_feedforward=values["gravity_feedforward"])
+            if self.session.guard is not None:
+                self.session.guard.config = supervisor_config(values)
         later = sorted(set(changes) - set(live))
         if later and self.session is not None:
             self.get_logger().info(f"{later} take effect at the next start of the force task")
@@ -198,11 +220,34 @@ class ForceControllerNode(Node):
         if step.restarted:
             self.get_logger().info(f"{topic} time went back to {stamp * 1e-9:.6f} s: restarting the force task")
             self._restart()
+            self.newest_ns = None
+        if topic == JOINT_STATES and not step.warning:
+            self.newest_ns = stamp if self.newest_ns is None else max(self.newest_ns, stamp)
         if step.lost:
             self.get_logger().warn(f"{len(step.lost)} joint_states samples never answered (a later one had its "
                                    "inputs first)", throttle_duration_sec=1.0)
         for a in step.answers:
             self._answer(a)
+        self._release()
+
+    @property
+    def guard(self) -> Supervisor:
+        """The running session's supervisor (or the idle one)."""
+        s = self.session
+        return s.guard if s is not None and s.guard is not None else self.idle_guard
+
+    def _release(self) -> None:
+        """Once the force task is off, samples no longer wait for their wrench and estimate; in realtime a
+        sample waiting longer than max_sample_age behind the newest stops the task."""
+        limit = self.guard.config.max_sample_age
+        oldest = self.lockstep.oldest_waiting
+        if limit > 0 and oldest is not None and self.newest_ns is not None and \
+                (self.newest_ns - oldest) * 1e-9 > limit:
+            self.guard.stale(oldest * 1e-9, (self.newest_ns - oldest) * 1e-9)
+        need = [] if (self.session is not None and not self.session.needs_inputs) else [WRENCH, ESTIMATE]
+        for a in self.lockstep.require(need):
+            self._answer(a)
+        self._safety_changed()
 
     def _check_timeouts(self) -> None:
         timeout = self.params["estimate_timeout"]
@@ -212,6 +257,7 @@ class ForceControllerNode(Node):
                                    f"after {timeout:g} s: answered with the last ones used",
                                    throttle_duration_sec=1.0)
             self._answer(a)
+        self._release()
 
     def _restart(self) -> None:
         self.session = None
@@ -224,6 +270,15 @@ class ForceControllerNode(Node):
         estimate (timeout) is the last one used (zeros before the first)."""
         q, v = a.sample
         stamp = a.stamp
+        age = 0.0 if self.newest_ns is None else max(0.0, (self.newest_ns - stamp) * 1e-9)
+        limit = self.guard.config.max_sample_age
+        if limit > 0 and age > limit:  # never command a stale sample: stop, answer the fresh ones
+            self.stale_skipped += 1
+            self.guard.stale(stamp * 1e-9, age)
+            return
+        inputs = EST_MISSING if a.missing else EST_OK
+        if ESTIMATE in a.inputs and not np.all(np.isfinite(a.inputs[ESTIMATE][self.joint])):
+            inputs = EST_INVALID
         wrench = a.inputs.get(WRENCH, np.zeros(6) if self.last_wrench is None else self.last_wrench)
         est = a.inputs.get(ESTIMATE, np.zeros(len(self.names)) if self.last_est is None else self.last_est)
         period = self.params["control_period"]
@@ -239,8 +294,9 @@ class ForceControllerNode(Node):
                 self.get_logger().error(f"force task cannot start ({err}); sending gravity feed-forward only")
                 self._publish(stamp, self.model.gravity_torque(q), None, q, est)
                 return
-        out = self.session.step(q, v, wrench, est)
-        self.last_wrench, self.last_est = wrench, est
+        out = self.session.step(q, v, wrench, est, inputs, now=stamp * 1e-9, age=age)
+        if inputs == EST_OK:
+            self.last_wrench, self.last_est = wrench, est
         if out.stopped and not self.stop_reason:
             self.stop_reason = out.reason
             self.get_logger().warn(f"force task stopped at t = {out.t:.3f} s: {out.reason}")
@@ -265,6 +321,51 @@ class ForceControllerNode(Node):
         msg.data = [float(x) for x in row]
         self.pub_state.publish(msg)
 
+    # ------------------------------------------------------------ safety
+    def _safety_changed(self) -> None:
+        g = self.guard
+        if not g.changed:
+            return
+        g.changed = False
+        st = g.status
+        if st.state == RUNNING:
+            self.get_logger().info(f"safety: {st.state}: {st.reason}")
+        else:
+            self.get_logger().error(f"safety: {st.state}: {st.reason}")
+        self.pub_safety.publish(self._safety_status())
+        self._publish_diagnostics()
+
+    def _safety_status(self) -> DiagnosticStatus:
+        g = self.guard
+        st = g.status
+        return DiagnosticStatus(
+            level=bytes([st.level]), name=self.get_fully_qualified_name(), message=st.reason,
+            hardware_id=self.params["robot"],
+            values=[KeyValue(key="state", value=st.state), KeyValue(key="reason", value=st.reason),
+                    KeyValue(key="since", value=f"{st.since:.6f}"), KeyValue(key="trigger", value=st.trigger),
+                    KeyValue(key="faults", value=str(st.faults)), KeyValue(key="stop_mode", value=g.config.stop_mode)])
+
+    def _now(self) -> float:
+        return 0.0 if self.last_stamp is None else self.last_stamp * 1e-9
+
+    def _srv_emergency_stop(self, request, response):
+        response.message = self.guard.emergency_stop(self._now(), "emergency stop (~/emergency_stop)")
+        response.success = True
+        self._release()
+        return response
+
+    def _srv_rearm(self, request, response):
+        g = self.guard
+        response.success, response.message = g.rearm(self._now())
+        if response.success and self.session is not None:  # a new force task: tare again
+            self.session = None
+            self.stop_reason = ""
+            response.message += "; the force task starts again with a new tare"
+        self.pub_safety.publish(self._safety_status())
+        g.changed = False
+        self._release()
+        return response
+
     def _publish_diagnostics(self) -> None:
         status = DiagnosticStatus(name="force_controller", hardware_id=self.params["robot"])
         waiting = self.lockstep.waiting
@@ -277,13 +378,20 @@ class ForceControllerNode(Node):
             parts.append(f"{self.timeouts} samples answered without their inputs (timeout)")
         if self.stop_reason:
             parts.append(f"force task stopped: {self.stop_reason}")
+        if self.stale_skipped:
+            parts.append(f"{self.stale_skipped} stale samples never commanded")
         status.message = ", ".join(parts) or "ok"
+        st = self.guard.status
+        if st.state != RUNNING:  # latched until ~/rearm
+            status.level = DiagnosticStatus.ERROR
+            status.message = f"{st.state}: {st.reason}; " + status.message
         phase = "idle" if self.session is None else ("force" if self.session.started else "tare")
         status.values = [KeyValue(key="answered", value=str(self.answered)),
                          KeyValue(key="timeouts", value=str(self.timeouts)),
                          KeyValue(key="phase", value=phase),
                          KeyValue(key="law", value=self.params["law"]),
                          KeyValue(key="stopped", value=self.stop_reason),
+                         KeyValue(key="safety_state", value=st.state), KeyValue(key="safety_reason", value=st.reason),
                          KeyValue(key="last_stamp", value="" if self.last_stamp is None else f"{self.last_stamp * 1e-9:.6f}")]
         self.pub_diag.publish(DiagnosticArray(status=[status]))
 

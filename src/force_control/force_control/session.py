@@ -17,6 +17,19 @@ a lockstep run over DDS and an offline run of the same law are the same computat
 The torque estimate tau_est is the caller's (over DDS: ft_estimator's ``estimated_joint_torque`` in
 ``tare`` mode with ``remove_gravity``, eqs 2.10-2.11, tared on its first sample).
 
+The controllers' safety supervisor (:mod:`joint_controllers.supervisor`, ``SessionConfig.supervisor``)
+guards every sample, the tare phase included: the torque estimate and the base wrench of the sample
+(``missing`` when they never came, ``invalid`` when ft_estimator marked the estimate NaN or the wrench
+fails :attr:`ForceSession.wrench_plausibility`), the sample's age, the joints' limits, the effort
+saturation of every joint and the held joints' position error. The force task has no law that keeps a
+force without its sensors, so both ``degraded`` and ``stopped`` take the task joints off the force law:
+``stop_mode = hold`` holds them where the stop began (PD on their hold gains + gravity feed-forward,
+IEC 60204-1 category 2), ``zero`` holds them ``zero_after`` s and then ramps their effort to zero (category
+1). The other joints keep their hold. A stop of the contact supervisor (:mod:`force_control.safety`:
+force limit, contact lost, no contact) is reported through it too (trigger ``force``), so every stop is
+on the node's ``~/safety_state``; the task joints then get that supervisor's own stop action
+(``safety.stop_action``: feed-forward only or the last command).
+
 Schedules of f_des (N, from the end of the tare): :mod:`force_control.schedules`, e.g.
 :class:`~force_control.schedules.StaircaseSchedule` (the resolution ladders of
 :mod:`experiments.force_measures`, one per size, back to back in one run).
@@ -33,6 +46,8 @@ from force_control.cycle import ForceCycle
 from force_control.laws import ForceTask
 from force_control.safety import SafetyLimits
 from joint_controllers.laws import Gains, JointConfig, JointController
+from joint_controllers.supervisor import (EST_INVALID, EST_OK, EST_UNUSED, RUNNING, SampleCheck, Supervisor,
+                                          SupervisorConfig)
 
 
 class TareWindow:
@@ -81,6 +96,7 @@ class SessionConfig:
     k_env: float | None = None  # N/m, implicit laws' stiffness estimate
     outer: tuple[float, float] | None = None  # (kp, kd) default of the implicit laws
     gravity_feedforward: bool = True
+    supervisor: SupervisorConfig | None = None  # the safety supervisor (module docstring); None = none
 
     def __post_init__(self):
         if self.tare_time < 2 * self.period:
@@ -100,6 +116,7 @@ class SessionOutput:
     stopped: bool
     reason: str
     limited: np.ndarray  # bool, task joints
+    safety: str = RUNNING  # the safety supervisor's state after this sample
 
 
 class ForceSession:
@@ -124,6 +141,16 @@ class ForceSession:
         self.holds = {j: JointController(JointConfig("pd", Gains(kp=kp, kd=kd), config.period,
                                                      float(config.effort_limits[j]), name=model.joint_names[j]))
                       for j, (kp, kd) in enumerate(config.hold_gains) if j not in self.task_joints}
+        #: the task joints' hold while the force task is off (degraded / stopped)
+        self.stop_holds = {j: JointController(JointConfig("pd", Gains(kp=kp, kd=kd), config.period,
+                                                          float(config.effort_limits[j]), name=model.joint_names[j]))
+                           for j, (kp, kd) in enumerate(config.hold_gains) if j in self.task_joints}
+        self.guard = None if config.supervisor is None else Supervisor(
+            config.supervisor, model.joint_names, [j.lower for j in model.joints], [j.upper for j in model.joints])
+        #: HOOK for the contact estimate's wrench plausibility (issue 11 item 1: ft_estimator.plausibility,
+        #: not on main yet): ``wrench_plausibility(wrench) -> reason or None``; a reason makes the sample's
+        #: wrench invalid (never used by the force law). None = no check.
+        self.wrench_plausibility = None
         self.reset()
 
     def reset(self) -> None:
@@ -134,6 +161,16 @@ class ForceSession:
         for hc in self.holds.values():
             hc.reset()
         self.started = False
+        self._last_task: np.ndarray | None = None  # N·m, the task joints' last force-law command
+        self._stop_at: np.ndarray | None = None  # rad, where the task joints are held while off
+        self._stop_t = 0.0
+        if self.guard is not None:
+            self.guard.reset()
+
+    @property
+    def needs_inputs(self) -> bool:
+        """Whether a sample waits for its wrench and estimate: not while the force task is off."""
+        return self.guard is None or self.guard.state == RUNNING
 
     @property
     def schedule(self):
@@ -155,10 +192,13 @@ class ForceSession:
         else:
             self.cycle.supervisor.limits = limits
 
-    def step(self, q, qdot, wrench, tau_est) -> SessionOutput:
+    def step(self, q, qdot, wrench, tau_est, inputs: str = EST_OK, now: float | None = None,
+             age: float = 0.0) -> SessionOutput:
         """One sample: positions q (rad) and velocities qdot (rad/s), all joints in URDF order; the raw
         base wrench (N, N·m, sensor frame) for the contact estimate; tau_est (N·m, all joints) the
-        base-sensor torque estimate (ft_estimator tare mode with remove_gravity)."""
+        base-sensor torque estimate (ft_estimator tare mode with remove_gravity). For the supervisor:
+        ``inputs`` the state of this sample's wrench and estimate (EST_OK, EST_MISSING: one never came,
+        EST_INVALID: marked invalid), ``now`` its time (s; default the session time k·T) and ``age`` (s)."""
         q = np.asarray(q, dtype=float)
         qdot = np.asarray(qdot, dtype=float)
         wrench = np.asarray(wrench, dtype=float)
@@ -167,25 +207,87 @@ class ForceSession:
             self.hold_at = q.copy()
         g = self.model.gravity_torque(q) if self.config.gravity_feedforward else np.zeros(n)
         k, pre = self.k, self.tare_samples
+        now = k * self.config.period if now is None else now
+        if inputs == EST_OK and self.wrench_plausibility is not None and self.wrench_plausibility(wrench):
+            inputs = EST_INVALID
+        if self.guard is not None:
+            st = self.guard.before(SampleCheck(now, inputs if self.needs_inputs else EST_UNUSED, age, q))
+            if st.state != RUNNING and not (st.trigger == "force" and self.cycle.supervisor is not None
+                                            and self.cycle.supervisor.stopped):
+                return self._off(k, q, qdot, g, now)
+            # a stop of the contact supervisor: its own stop action (force_control.safety) goes on
+        elif inputs != EST_OK:  # unsupervised: the last good inputs are the caller's to give
+            inputs = EST_OK
         self.k += 1
-        self.tare.add(k, q, wrench)
+        if inputs == EST_OK:  # a bad wrench never enters the tare
+            self.tare.add(k, q, wrench)
         u = np.zeros(n)
         for i, hc in self.holds.items():
             u[i] = hc.update(q[i], qdot[i], self.hold_at[i], 0.0, tau_ff=g[i]).command
         nt = len(self.task_joints)
         if k < pre:
             u[self.task_joints] = g[self.task_joints]
-            return SessionOutput(u, "tare", (k - pre) * self.config.period, math.nan, math.nan,
-                                 np.full(nt, math.nan), False, "", np.zeros(nt, dtype=bool))
+            return self._checked(SessionOutput(u, "tare", (k - pre) * self.config.period, math.nan, math.nan,
+                                               np.full(nt, math.nan), False, "", np.zeros(nt, dtype=bool)), q, now)
         if k == pre:
             self.cycle.start(self.tare.position, self.tare.wrench)
             self.started = True
         t = (k - pre) * self.config.period
         f_des = float(self.schedule(t))
+        if inputs != EST_OK:  # not used: the force law waits one sample (its state as it was)
+            u[self.task_joints] = g[self.task_joints] if self._last_task is None else self._last_task
+            return self._checked(SessionOutput(u, "force", t, f_des, math.nan, np.full(nt, math.nan), False, "",
+                                               np.zeros(nt, dtype=bool)), q, now)
         out = self.cycle.step(t, q, qdot, wrench, np.asarray(tau_est, dtype=float), f_des, g,
                               float(self.schedule.rate(t)))
         u[self.task_joints] = out.command
-        return SessionOutput(u, "force", t, f_des, out.f_meas, out.tau_des, out.stopped, out.reason, out.limited)
+        self._last_task = np.array(out.command, dtype=float)
+        if out.stopped and self.guard is not None:
+            self.guard.fault(now, "force", "stop", f"force task stopped: {out.reason}")
+        return self._checked(SessionOutput(u, "force", t, f_des, out.f_meas, out.tau_des, out.stopped, out.reason,
+                                           out.limited), q, now)
+
+    def _checked(self, out: SessionOutput, q, now: float) -> SessionOutput:
+        """The supervisor's output checks (saturation of every joint, the held joints' error)."""
+        if self.guard is None:
+            return out
+        lim = np.asarray(self.config.effort_limits, dtype=float)
+        sat = np.abs(out.command) >= lim * (1 - 1e-9)
+        err = np.zeros(q.size)
+        held = list(self.holds)
+        err[held] = self.hold_at[held] - q[held]
+        st = self.guard.check_outputs(now, sat, err)
+        return replace(out, safety=st.state)
+
+    def _off(self, k: int, q, qdot, g, now: float) -> SessionOutput:
+        """The force task off (degraded or stopped): task joints held where this began (or a zero stop),
+        the others held as always."""
+        self.k += 1
+        cfg = self.guard.config
+        if self._stop_at is None:
+            self._stop_at, self._stop_t = q.copy(), now
+            for hc in self.stop_holds.values():
+                hc.reset()
+        u = np.zeros(q.size)
+        for i, hc in self.holds.items():
+            u[i] = hc.update(q[i], qdot[i], self.hold_at[i], 0.0, tau_ff=g[i]).command
+        for i, hc in self.stop_holds.items():
+            u[i] = hc.update(q[i], qdot[i], self._stop_at[i], 0.0, tau_ff=g[i]).command
+        if cfg.stop_mode == "zero" and now >= self._stop_t + cfg.zero_after:
+            r = 1.0 - (now - self._stop_t - cfg.zero_after) / cfg.transfer_time if cfg.transfer_time > 0 else 0.0
+            u[self.task_joints] *= r if r > 1e-9 else 0.0
+        nt = len(self.task_joints)
+        pre = self.tare_samples
+        phase = "force" if k >= pre else "tare"
+        st = self.guard.status
+        out = SessionOutput(u, phase, (k - pre) * self.config.period, math.nan, math.nan, np.full(nt, math.nan),
+                            True, st.reason, np.zeros(nt, dtype=bool))
+        return self._checked(out, q, now)
+
+
+def replace(out, **changes):
+    from dataclasses import replace as _r
+    return _r(out, **changes)
 
 
 def _replace(config: SessionConfig, **changes) -> SessionConfig:

@@ -111,7 +111,6 @@ class JointControllerNode(Node):
         self.controller = ArmController(joint_configs(self.params.values, self.model))
         self.arm = SupervisedArm(self.controller, supervisor(self.params.values, self.model))
         self.newest_ns = None  # the newest joint_states stamp received (the age of a sample is from it)
-        self.pending: set[int] = set()  # stamps received and not answered yet
         self.stale_skipped = 0  # samples never commanded: older than supervisor.max_sample_age
         self.spec = trajectory_spec(self.params.values)
         self.trajectory = None
@@ -199,10 +198,9 @@ class JointControllerNode(Node):
         self._answer_all(self.lockstep.require(self._needs()))
         step = self.lockstep.offer("joint_states", stamp, (q, v), time.monotonic())
         if step.restarted:  # a new run: ages count from its samples
-            self.newest_ns, self.pending = None, set()
+            self.newest_ns = None
         if not step.warning:
             self.newest_ns = stamp if self.newest_ns is None else max(self.newest_ns, stamp)
-            self.pending.add(stamp)
         self._step("joint_states", stamp, step)
         self._check_stale()
 
@@ -217,8 +215,8 @@ class JointControllerNode(Node):
         """Realtime: a sample still waiting while newer ones came in for longer than max_sample_age
         stops the loop now (it no longer waits for the estimate), rather than at its estimate_timeout."""
         limit = self.arm.supervisor.config.max_sample_age
-        if limit > 0 and self.pending and self._age(min(self.pending)) > limit:
-            stamp = min(self.pending)
+        stamp = self.lockstep.oldest_waiting
+        if limit > 0 and stamp is not None and self._age(stamp) > limit:
             self.arm.supervisor.stale(stamp * 1e-9, self._age(stamp))
             self._safety_changed()
             self._release()
@@ -246,14 +244,12 @@ class JointControllerNode(Node):
                                    "controllers and trajectory")
             self._restart()
         if step.lost:
-            self.pending.difference_update(step.lost)
             self.get_logger().warn(f"{len(step.lost)} joint_states samples never answered (a later one had its "
                                    "estimate first)", throttle_duration_sec=1.0)
         self._answer_all(step.answers)
 
     def _answer_all(self, answers) -> None:
         for a in answers:
-            self.pending.discard(a.stamp)
             q, v = a.sample
             if v is None:  # backward difference of the positions received
                 v = np.zeros_like(q) if a.previous is None else (q - a.previous[0]) / self.params["control_period"]

@@ -86,7 +86,7 @@ STOP_MODES = ("hold", "zero")
 OK, WARN, ERROR = 0, 1, 2  # diagnostic_msgs/DiagnosticStatus levels
 #: what the node knows about the torque estimate of the sample it answers
 EST_OK, EST_MISSING, EST_INVALID, EST_UNUSED = "ok", "missing", "invalid", "unused"
-TRIGGERS = ("estimate", "stale_sample", "saturation", "tracking", "joint_limit", "emergency_stop")
+TRIGGERS = ("estimate", "stale_sample", "saturation", "tracking", "joint_limit", "emergency_stop", "force")
 
 
 @dataclass(frozen=True)
@@ -269,11 +269,20 @@ class Supervisor:
                 self._plausible_since = None
         return self.status
 
+    def fault(self, t: float, trigger: str, reaction: str, reason: str) -> None:
+        """A fault found by another check (e.g. force_control's contact supervisor: trigger ``force``)."""
+        self._fault(t, trigger, reaction, reason)
+
     def after(self, t: float, outputs: list[Output]) -> SupervisorStatus:
         """The output checks of one answered sample (saturation timers, tracking error); a fault found
         here acts from the next sample."""
+        return self.check_outputs(t, np.array([o.saturated for o in outputs], dtype=bool),
+                                  np.array([o.error for o in outputs], dtype=float))
+
+    def check_outputs(self, t: float, saturated, error) -> SupervisorStatus:
+        """:meth:`after` on arrays: per joint whether its command is at its limit and its position error (rad)."""
         c = self.config
-        sat = np.array([o.saturated for o in outputs], dtype=bool)
+        sat = np.asarray(saturated, dtype=bool)
         self._sat = np.where(sat, self._sat + c.period, np.maximum(self._sat - c.period, 0.0))
         over = self._sat >= c.saturation_time - 1e-9 * c.period
         if np.any(over):
@@ -281,7 +290,7 @@ class Supervisor:
             self._fault(t, "saturation", c.on_saturation, f"{self._name(i)} saturated for {self._sat[i]:.3f} s "
                         "(limit cycle?)")
         lim = np.broadcast_to(np.asarray(c.tracking_limit, float), sat.shape)
-        err = np.abs([o.error for o in outputs])
+        err = np.abs(np.asarray(error, dtype=float))
         bad = err > lim
         if np.any(bad) and self.state != STOPPED:
             i = int(np.flatnonzero(bad)[0])
