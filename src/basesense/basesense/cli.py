@@ -8,19 +8,81 @@ command's function so ``basesense --help`` stays fast.
 
 Errors a person can act on are raised as :class:`basesense.ros_env.CommandError`; they are
 printed as ``basesense <command>: error: <message>`` and the exit status is 1.
+
+Help is plain text: every parser gets :class:`HelpFormatter` (module docstrings as descriptions,
+their reStructuredText markup removed, each option's default appended), whatever the module set.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 from .ros_env import CommandError
 
 #: Modules of the basesense package that provide subcommands, in help order.
-COMMAND_MODULES = ["run", "launch", "param", "topic", "record", "bag", "estimate", "identify", "calibrate",
+COMMAND_MODULES = ["run", "launch", "param", "topic", "service", "record", "bag", "estimate", "identify", "calibrate",
                    "experiment", "report", "fault"]
+
+
+_ROLE = re.compile(r":(?:mod|class|func|meth|data|attr|exc|obj|py:\w+):`~?\.?([^`<]+?)(?: <[^>]+>)?`")
+
+
+def plain(text: str) -> str:
+    """reStructuredText markup removed: ``:mod:`x``` and ````x```` become x, a ``::`` ending a
+    line (a literal block follows) becomes ``:``."""
+    text = _ROLE.sub(r"\1", text)
+    text = text.replace("``", "")
+    return re.sub(r"(?m)(\S)\s*::$", r"\1:", text).replace("\n::\n", "\n")
+
+
+def _shows_default(action: argparse.Action) -> bool:
+    """Whether the default of ``action`` is worth printing: a value an option takes when absent
+    (not None, not a flag's False/True, not an empty list, not a required positional)."""
+    default = action.default
+    if default is None or default is argparse.SUPPRESS or isinstance(default, bool):
+        return False
+    if isinstance(default, (list, tuple)) and not default:
+        return False
+    if not action.option_strings and action.nargs not in ("?", "*"):
+        return False
+    return action.nargs != 0
+
+
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """Descriptions kept as written (paragraphs, examples) but in plain text; every option's
+    default shown (as argparse.ArgumentDefaultsHelpFormatter, unless the help already says it)."""
+
+    def _fill_text(self, text, width, indent):
+        return super()._fill_text(plain(text), width, indent)
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if _shows_default(action) and "default" not in text.lower():
+            text += " (default: %(default)s)"
+        return text
+
+    def _expand_help(self, action):
+        return plain(super()._expand_help(action))
+
+
+def subparsers_of(parser: argparse.ArgumentParser) -> list[tuple[list[str], argparse.ArgumentParser]]:
+    """Every (sub)command parser below ``parser`` with its words, e.g. (["param", "set"], parser)."""
+    found, seen = [], set()
+
+    def walk(p, words):
+        for action in p._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for name, sub in action.choices.items():
+                    if id(sub) not in seen:
+                        seen.add(id(sub))
+                        found.append((words + [name], sub))
+                        walk(sub, words + [name])
+
+    walk(parser, [])
+    return found
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -31,6 +93,9 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(dest="command", metavar="<command>")
     for name in COMMAND_MODULES:
         importlib.import_module(f"{__package__}.{name}").add_parser(subparsers)
+    parser.formatter_class = HelpFormatter
+    for _, sub in subparsers_of(parser):
+        sub.formatter_class = HelpFormatter
     return parser
 
 

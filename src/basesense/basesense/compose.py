@@ -138,6 +138,8 @@ def main(argv: list[str] | None = None) -> int:
     from rclpy.exceptions import ParameterException
     from rclpy.executors import ExternalShutdownException
 
+    from basesense_ros.params import UnknownParameterError, refuse_undeclared
+
     argv = sys.argv if argv is None else argv
     if len(argv) != 2:
         print("usage: python -m basesense.compose '<json list of nodes>'", file=sys.stderr)
@@ -151,6 +153,7 @@ def main(argv: list[str] | None = None) -> int:
             cls = node_class(spec["package"], spec["executable"])
             node = with_arguments(cls, spec["ros_args"])()
             nodes.append(node)
+            refuse_undeclared(node)
             refusal = getattr(node, "compose_refusal", lambda: None)()
             if refusal:
                 raise ComposeError(f"{spec['name']}: {refusal}")
@@ -165,6 +168,8 @@ def main(argv: list[str] | None = None) -> int:
     except RuntimeError:
         if all(n.context.ok() for n in nodes) and rclpy.ok():
             raise
+    except UnknownParameterError:
+        code = EXIT_SETUP  # the node has logged the ERROR line
     except (ComposeError, ValueError, FileNotFoundError, ParameterException) as err:
         print(f"basesense compose: {err}", file=sys.stderr)
         code = EXIT_SETUP

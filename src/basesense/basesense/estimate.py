@@ -258,15 +258,17 @@ def add_parser(subparsers) -> None:
     p.add_argument("--urdf", required=True, help="URDF file or robot name (puma550, titan2, testarm)")
     p.add_argument("--input", required=True, help="samples CSV file or rosbag2 directory")
     p.add_argument("--output", required=True, help="torques CSV file ('-' for standard output)")
-    p.add_argument("--mode", default="static", choices=["static", "tare", "dynamic"])
+    p.add_argument("--mode", default="static", choices=["static", "tare", "dynamic"],
+                   help="estimator mode (see ft_estimator: static eq 2.7, tare eqs 2.10-2.11, dynamic eqs 2.7-2.9)")
     p.add_argument("--params", help="identified parameter YAML (sensor offset/calibration, link inertias)")
     p.add_argument("--sensor-frame", default="base_ft_sensor", help="URDF link at the sensor centre")
     p.add_argument("--remove-gravity", action="store_true", help="subtract the gravity torque (eq 2.6)")
     p.add_argument("--joints", help="comma-separated joints to estimate (default: all)")
-    p.add_argument("--joint-states-topic", default="/joint_states")
-    p.add_argument("--wrench-topic", default="/base_wrench")
+    p.add_argument("--joint-states-topic", default="/joint_states", help="bag input: the JointState topic")
+    p.add_argument("--wrench-topic", default="/base_wrench", help="bag input: the WrenchStamped topic")
     p.add_argument("--stamp-tolerance", type=float, default=0.001, help="bag pairing tolerance [s]")
-    p.add_argument("--filter-method", default="svf", choices=["svf", "savgol"])
+    p.add_argument("--filter-method", default="svf", choices=["svf", "savgol"],
+                   help="dynamic mode: velocity/acceleration filter (state-variable or Savitzky-Golay)")
     p.add_argument("--filter-cutoff", type=float, default=10.0, help="svf cutoff [Hz]")
     p.add_argument("--measured-velocity", action="store_true",
                    help="dynamic mode: use the recorded velocities instead of the filter's")

@@ -228,10 +228,36 @@ def _controller_node(plan: RunPlan) -> str:
     return "joint_controller" if "joint_controller" in plan.params else "force_controller"
 
 
+def partial_reason(duration: float, planned: float) -> str | None:
+    """Why a run of ``duration`` s is not the experiment of ``planned`` s (None when it is)."""
+    if abs(duration - planned) <= 1e-9 * max(1.0, planned):
+        return None
+    return (f"shortened with --duration to {duration:g} s of the experiment's {planned:g} s: not "
+            f"comparable with the thesis")
+
+
+STATUS_FILE = "status.json"  # written into a run folder that ended before its results.json
+
+
+def _write_status(run_dir: Path, status: str, reason: str) -> None:
+    import json
+
+    (run_dir / STATUS_FILE).write_text(json.dumps({"status": status, "reason": reason}, indent=2) + "\n")
+
+
+def _has_files(folder: Path) -> bool:
+    return any(p.is_file() for p in folder.rglob("*"))
+
+
 def run_experiment(name: str, robot: str | None, controllers: list[str] | None, seed: int, out: Path | None,
                    duration: float | None = None) -> Path:
     """Run experiment ``name`` (each of its ``controllers``, default all) and analyse it; the run folder.
-    Every control period of the run must be in the analysis (CommandError otherwise)."""
+    Every control period of the run must be in the analysis (CommandError otherwise).
+
+    Everything that can be checked without running (experiment, robot, controllers, duration, the
+    plans) is checked before the run folder is created; a run that fails before it wrote anything
+    removes its folder, one that fails later keeps what it wrote and says why in ``status.json``.
+    A run shortened with ``duration`` is marked ``partial`` in results.json."""
     from experiments.catalog import CATALOG
 
     if name not in CATALOG:
@@ -241,26 +267,47 @@ def run_experiment(name: str, robot: str | None, controllers: list[str] | None, 
         raise CommandError(f"experiment {name} is set up for {exp.robot} (its gains were tuned on it); "
                            f"for {robot} run one of: "
                            f"{', '.join(n for n, e in CATALOG.items() if e.robot == robot)}")
+    planned = exp.duration
     if duration is not None:
         if not duration > 0:
             raise CommandError(f"--duration must be > 0 s, got {duration}")
         exp = replace(exp, duration=duration)
-    stamp = datetime.now(timezone.utc).strftime("%Y%m%d-%H%M%S")
-    run_dir = (out or config_root() / "runs") / f"{name}-{stamp}"
-    run_dir.mkdir(parents=True, exist_ok=False)
-    started = time.monotonic()
     chosen = controllers or exp.controllers
     unknown = [c for c in chosen if c not in exp.controllers]
     if unknown:
         raise CommandError(f"experiment {name} has no controller {unknown}; it has {exp.controllers}")
+    try:
+        plans = {ctrl: exp.plan(ctrl, robot or exp.robot, seed, config_root()) for ctrl in chosen}
+    except ValueError as err:
+        raise CommandError(f"experiment {name}: {err}") from None
+    stamp = datetime.now(timezone.utc).strftime("%Y%m%d-%H%M%S")
+    run_dir = (out or config_root() / "runs") / f"{name}-{stamp}"
+    run_dir.mkdir(parents=True, exist_ok=False)
+    try:
+        return _run_in(run_dir, name, exp, plans, robot, seed, partial_reason(exp.duration, planned))
+    except BaseException as err:
+        if not _has_files(run_dir):
+            import shutil
+
+            shutil.rmtree(run_dir, ignore_errors=True)
+        else:
+            _write_status(run_dir, "interrupted" if STOP.is_set() or isinstance(err, KeyboardInterrupt)
+                          else "failed", str(err) or type(err).__name__)
+        raise
+
+
+def _run_in(run_dir: Path, name: str, exp, plans: dict[str, RunPlan], robot: str | None, seed: int,
+            partial: str | None) -> Path:
+    started = time.monotonic()
     print(f"[experiment] {name}: {exp.description}\n[experiment] writing {run_dir}", file=sys.stderr)
+    if partial:
+        print(f"[experiment] partial run: {partial}", file=sys.stderr)
     runs = {}
-    for ctrl in chosen:
-        plan = exp.plan(ctrl, robot or exp.robot, seed, config_root())
+    for ctrl, plan in plans.items():
         runs[ctrl] = run_checked(plan, run_dir, exp.topics)
     doc = exp.analyse(run_dir, runs)
-    for ctrl in chosen:  # every control period of the run is in the analysis (no lost samples)
-        needed = expected_samples(exp.plan(ctrl, robot or exp.robot, seed, config_root())) - 1
+    for ctrl, plan in plans.items():  # every control period of the run is in the analysis (no lost samples)
+        needed = expected_samples(plan) - 1
         got = doc["controllers"][ctrl]["samples"]
         if got != needed:
             raise CommandError(f"{name}/{ctrl}: the analysis has {got} samples, {needed} expected "
@@ -268,7 +315,7 @@ def run_experiment(name: str, robot: str | None, controllers: list[str] | None, 
     doc.update(schema=results.SCHEMA, experiment=name, description=exp.description, robot=robot or exp.robot,
                seed=seed, code_version=results.code_version(config_root()),
                started=datetime.now(timezone.utc).isoformat(timespec="seconds"),
-               wall_time_s=round(time.monotonic() - started, 2))
+               wall_time_s=round(time.monotonic() - started, 2), partial=partial)
     results.write(doc, run_dir / "results.json")
     print(f"[experiment] results: {run_dir / 'results.json'}", file=sys.stderr)
     return run_dir

@@ -50,6 +50,11 @@ NODE_KEYS = {"package", "executable", "name", "namespace", "params_files", "para
 GRAPH_KEYS = {"nodes", "env"}
 
 
+def graph_format() -> str:
+    """The graph file format: this module's documentation up to its Python API."""
+    return __doc__.split("Load with")[0].strip() + "\n"
+
+
 def format_param_value(value: Any) -> str:
     """A value as ``-p name:=<value>`` needs it (YAML; doubles keep their decimal point)."""
     if isinstance(value, bool):

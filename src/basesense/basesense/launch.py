@@ -1,7 +1,7 @@
 """``basesense launch <graph.yaml>``: start a graph of nodes, one process each (or, for the nodes of
 a ``process:`` group or with ``--compose``, several in one: :mod:`basesense.compose`); stop it cleanly.
 
-The graph file format is described in :mod:`basesense.graph`.
+The graph file format is described in :mod:`basesense.graph` (repeated at the end of this help).
 
 What happens:
 
@@ -54,7 +54,7 @@ from typing import TextIO
 
 import yaml
 
-from .graph import Graph, NodeSpec
+from .graph import Graph, NodeSpec, graph_format
 from .ros_env import (CommandError, DomainReservation, RosSession, reserve_domain_id,
                       ros_child_env)
 
@@ -482,7 +482,8 @@ def launch(args: argparse.Namespace) -> int:
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
         "launch", help="start a graph of nodes from a YAML file (like ros2 launch)",
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        description=__doc__ + "\nThe graph file (basesense.graph)\n--------------------------------\n\n"
+        + graph_format(), formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("graph", help="graph file (YAML; see basesense.graph)")
     parser.add_argument("--run-dir", help="folder for logs (default runs/launch-<stamp>/)")
     parser.add_argument("--domain-id", type=int, default=None,

@@ -3,10 +3,15 @@
 Without arguments it reports the newest run of every experiment under ``runs/``. For each run: what
 was run (seed, code version), a table per metric with our value next to the thesis' value where the
 thesis gives one, the comparisons (ratios, improvements), and the plots.
+
+A partial run (shortened with --duration: results.json's partial) is marked as such and shown without
+the thesis' numbers, which belong to the whole experiment. A run folder that ended before its results
+(interrupted, failed: its status.json) is named under its experiment, with the reason, and not reported.
 """
 from __future__ import annotations
 
 import argparse
+import json
 import os
 from pathlib import Path
 
@@ -14,15 +19,46 @@ from experiments import results
 from .ros_env import CommandError
 
 
+def _experiment_of(run: Path) -> str:
+    return run.name.rsplit("-", 2)[0]
+
+
 def newest_runs(root: Path) -> list[Path]:
-    """The newest run folder of each experiment under ``root`` (folders named <name>-<stamp>)."""
+    """The newest run folder with results of each experiment under ``root`` (folders named <name>-<stamp>)."""
     newest: dict[str, Path] = {}
     for path in sorted(root.glob("*/results.json")):
         run = path.parent
-        name = run.name.rsplit("-", 2)[0]
+        name = _experiment_of(run)
         if name not in newest or run.name > newest[name].name:
             newest[name] = run
     return [newest[k] for k in sorted(newest)]
+
+
+def unfinished_runs(root: Path, after: Path) -> list[Path]:
+    """Run folders of ``after``'s experiment, newer than it, that ended without results (status.json)."""
+    from .experiment import STATUS_FILE
+
+    return sorted(p.parent for p in root.glob(f"*/{STATUS_FILE}")
+                  if _experiment_of(p.parent) == _experiment_of(after) and p.parent.name > after.name
+                  and not (p.parent / "results.json").exists())
+
+
+def run_status(run: Path) -> str:
+    """How a run folder without results ended, from its status.json."""
+    from .experiment import STATUS_FILE
+
+    try:
+        status = json.loads((run / STATUS_FILE).read_text())
+        return f"{status['status']}: {status['reason']}"
+    except (OSError, ValueError, KeyError, TypeError):
+        return "no results.json and no status.json (still running, or ended without a word)"
+
+
+def _planned_duration(experiment: str) -> float | None:
+    from experiments.catalog import CATALOG
+
+    exp = CATALOG.get(experiment)
+    return getattr(exp, "duration", None)
 
 
 def _fmt(value) -> str:
@@ -35,11 +71,17 @@ def _fmt(value) -> str:
 
 def run_section(run: Path, relative_to: Path) -> str:
     doc = results.load(run / "results.json")
-    thesis = doc.get("thesis", {})
+    partial = results.partial(doc, _planned_duration(doc["experiment"]))
+    thesis = {} if partial else doc.get("thesis", {})
     thesis_ctrl = thesis.get("controllers", {})
-    lines = [f"## {doc['experiment']}", "", doc["description"], "",
-             f"Run `{run.name}`: robot {doc['robot']}, seed {doc['seed']}, code {doc['code_version']}, "
-             f"{doc['wall_time_s']:.0f} s wall time. Thesis: {thesis.get('source', 'no numbers given')}.", ""]
+    lines = [f"## {doc['experiment']}" + (" (partial run)" if partial else ""), "", doc["description"], ""]
+    if partial:
+        lines += [f"**Partial run**: {partial}. The thesis' numbers "
+                  f"({doc.get('thesis', {}).get('source', 'none given')}) are for the whole experiment and "
+                  f"are not shown beside it.", ""]
+    lines += [f"Run `{run.name}`: robot {doc['robot']}, seed {doc['seed']}, code {doc['code_version']}, "
+              f"{doc['wall_time_s']:.0f} s wall time."
+              + ("" if partial else f" Thesis: {thesis.get('source', 'no numbers given')}."), ""]
     metric_names = []
     for ctrl in doc["controllers"].values():
         for name in ctrl["metrics"]:
@@ -55,11 +97,17 @@ def run_section(run: Path, relative_to: Path) -> str:
             theirs = thesis_ctrl.get(name, {}).get(m)
             cells.append(_fmt(ours) + (f" (thesis {_fmt(theirs)})" if theirs is not None else ""))
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
-    if doc["comparisons"]:
+    if doc["comparisons"] and partial:
+        lines += ["", "| comparison | ours |", "|---|---|"]
+        for name, value in doc["comparisons"].items():
+            lines.append(f"| {name} | {_fmt(value['value'])} {value['unit']} |")
+    elif doc["comparisons"]:
         lines += ["", "| comparison | ours | thesis |", "|---|---|---|"]
         for name, value in doc["comparisons"].items():
             theirs = thesis.get("comparisons", {}).get(name)
             lines.append(f"| {name} | {_fmt(value['value'])} {value['unit']} | {_fmt(theirs)} |")
+    for other in unfinished_runs(run.parent, run):
+        lines += ["", f"A newer run `{other.name}` has no results ({run_status(other)}); not reported."]
     for plot in doc["plots"]:
         lines += ["", f"![{plot}]({os.path.relpath(run / plot, relative_to)})"]
     return "\n".join(lines) + "\n"
@@ -80,7 +128,7 @@ def _cli(args: argparse.Namespace) -> int:
 
     if args.runs:
         runs = [Path(r) for r in args.runs]
-        missing = [str(r) for r in runs if not (r / "results.json").is_file()]
+        missing = [f"{r} ({run_status(r)})" for r in runs if not (r / "results.json").is_file()]
         if missing:
             raise CommandError(f"no results.json in {', '.join(missing)}")
     else:

@@ -73,8 +73,8 @@ def add_parser(subparsers) -> None:
         "run", help="run an executable of a package (like ros2 run)",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--prefix", help="command to prefix it with, e.g. 'gdb -ex run --args'")
-    parser.add_argument("package")
-    parser.add_argument("executable")
+    parser.add_argument("package", help="ament package, e.g. arm_sim")
+    parser.add_argument("executable", help="executable in <prefix>/lib/<package>/, e.g. arm_sim")
     parser.add_argument("args", nargs=argparse.REMAINDER,
                         help="arguments for the executable, --ros-args ... included")
     parser.set_defaults(func=_main)

@@ -212,7 +212,7 @@ def add_parser(subparsers) -> None:
     for name, func, help_text in (("echo", _echo, "print the messages on a topic as YAML"),
                                   ("hz", _hz, "print the rate of a topic")):
         p = verbs.add_parser(name, help=help_text)
-        p.add_argument("topic")
+        p.add_argument("topic", help="topic name, e.g. /joint_states")
         p.add_argument("--type", help="message type pkg/msg/Type (default: from the graph)")
         add_ros_arguments(p, timeout=10.0, timeout_help="seconds to wait for the topic to appear "
                           "and for each message")

@@ -4,9 +4,15 @@ A node lists its parameters as :class:`Param` specs; :class:`ParamSet` declares 
 ``ros2 param describe`` shows type, range and description), rejects invalid values with a specific
 reason (which parameter, which value, what was expected) and calls the node back with the accepted
 changes. Doubles must be given as doubles (``12.0``, not ``12``) as everywhere in ROS 2.
+
+rclpy ignores an override (``-p name:=value``, a ``--params-file`` entry) of a parameter the node
+never declares, so a misspelt name would leave the node running on its default without a word:
+:func:`refuse_undeclared` (called by every node's ``main`` once the node is built, per-joint
+parameters included) refuses them at start-up, naming the nearest declared name.
 """
 from __future__ import annotations
 
+import difflib
 from typing import Any, Callable
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
@@ -97,3 +103,43 @@ class ParamSet:
                 return SetParametersResult(successful=False, reason=str(err))
         self.values.update(changes)
         return SetParametersResult(successful=True)
+
+
+class UnknownParameterError(ValueError):
+    """Start-up overrides of parameters the node does not declare; already logged by the node."""
+
+
+def nearest(name: str, names) -> str | None:
+    """The declared name closest to ``name`` (difflib ratio at least 0.6), or None."""
+    close = difflib.get_close_matches(name, sorted(names), n=1, cutoff=0.6)
+    return close[0] if close else None
+
+
+def undeclared_overrides(node: Node) -> list[str]:
+    """The names given to ``node`` at start-up (command line ``-p``, params files, constructor
+    overrides) that it has not declared. rclpy keeps them in ``Node._parameter_overrides``, the
+    dict ``declare_parameter`` reads them from (no public accessor in rclpy 7)."""
+    overrides = getattr(node, "_parameter_overrides", None) or {}
+    return sorted(name for name in overrides if not node.has_parameter(name))
+
+
+def unknown_parameters_message(unknown: list[str], declared) -> str:
+    """``unknown parameter 'mdoe' (did you mean 'mode'?)``, all of ``unknown`` on one line."""
+    parts = []
+    for name in unknown:
+        near = nearest(name, declared)
+        parts.append(f"'{name}' (did you mean '{near}'?)" if near else
+                     f"'{name}' (no declared parameter is close; `basesense param list` lists them)")
+    return f"unknown parameter{'s' if len(parts) > 1 else ''} " + ", ".join(parts)
+
+
+def refuse_undeclared(node: Node) -> None:
+    """Log one ERROR line naming every undeclared start-up parameter of ``node`` and the nearest
+    declared name of each, and raise :class:`UnknownParameterError`; nothing when all are declared."""
+    unknown = undeclared_overrides(node)
+    if not unknown:
+        return
+    declared = node.list_parameters([], 0).names  # depth 0: every name, recursively
+    message = unknown_parameters_message(unknown, declared)
+    node.get_logger().error(message)
+    raise UnknownParameterError(f"{node.get_fully_qualified_name()}: {message}")

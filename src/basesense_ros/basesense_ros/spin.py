@@ -1,7 +1,7 @@
 """The ``main`` every basesense node shares: init, build the node, spin, stop cleanly.
 
-A start-up problem the user can fix (a bad parameter, a missing file) is printed as one line and
-exits with status 2; Ctrl-C (SIGINT) and SIGTERM stop the node cleanly with status 0.
+A start-up problem the user can fix (a bad parameter, a missing file, a parameter the node does not
+declare: :func:`basesense_ros.params.refuse_undeclared`) is printed as one line and exits with status 2; Ctrl-C (SIGINT) and SIGTERM stop the node cleanly with status 0.
 """
 from __future__ import annotations
 
@@ -12,6 +12,8 @@ import rclpy
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+
+from basesense_ros.params import UnknownParameterError, refuse_undeclared
 
 
 def _spin(node: Node, executor: SingleThreadedExecutor) -> None:
@@ -31,6 +33,7 @@ def main(name: str, make_node: Callable[[], Node], argv=None,
     node = None
     try:
         node = make_node()
+        refuse_undeclared(node)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         (spin or _spin)(node, executor)
@@ -40,6 +43,8 @@ def main(name: str, make_node: Callable[[], Node], argv=None,
         # SIGINT arriving inside a take: rclpy has shut the context down first; a clean stop
         if node is None or node.context.ok():
             raise
+    except UnknownParameterError:
+        return 2  # the node has logged the ERROR line
     except (ValueError, FileNotFoundError, ParameterException) as err:
         print(f"{name}: {err}", file=sys.stderr)
         return 2

@@ -22,8 +22,12 @@ Schema ``experiments.results/1`` (all metric values carry their unit)::
       },
       "thesis": {"source": "Table 2.1", "controllers": {"<controller>": {"<metric>": value}}},
       "comparisons": {"<name>": {"value": 14.8, "unit": "ratio"}},
-      "plots": ["tracking.png", ...]
-    }
+      "plots": ["tracking.png", ...],
+      "partial": null                             # optional: why the run is not the whole experiment
+    }                                             # (e.g. shortened with --duration); null = complete
+
+A run with ``partial`` set is not comparable with the thesis: ``basesense report`` marks it and
+leaves the thesis' numbers out (:func:`partial`).
 """
 from __future__ import annotations
 
@@ -74,7 +78,23 @@ def validate(doc: dict) -> list[str]:
             errors += _metric_errors(f"{where}.metrics.{metric}", value)
     for name, value in (doc.get("comparisons") or {}).items():
         errors += _metric_errors(f"comparisons.{name}", value)
+    if doc.get("partial") is not None and not (isinstance(doc["partial"], str) and doc["partial"]):
+        errors.append(f"partial: expected null or the reason (a non-empty string), got {doc['partial']!r}")
     return errors
+
+
+def partial(doc: dict, planned_duration: float | None = None) -> str | None:
+    """Why the run of ``doc`` is not the whole experiment, or None. Documents written before
+    ``partial`` existed are judged by their ``parameters.duration_s`` against ``planned_duration``
+    (the experiment's duration in the catalog) when it is given."""
+    if doc.get("partial"):
+        return doc["partial"]
+    ran = (doc.get("parameters") or {}).get("duration_s")
+    if "partial" not in doc and planned_duration is not None and isinstance(ran, (int, float)) \
+            and abs(ran - planned_duration) > 1e-9 * max(1.0, planned_duration):
+        return (f"ran {ran:g} s of the experiment's {planned_duration:g} s (shortened with --duration): "
+                f"not comparable with the thesis")
+    return None
 
 
 def code_version(root: Path) -> str:
