@@ -80,6 +80,7 @@ nodes:
 
 def test_graph_file_to_command_lines(tmp_path, ros_env):
     (tmp_path / "g.yaml").write_text(GRAPH)
+    (tmp_path / "talker.yaml").write_text("talker2: {ros__parameters: {gain: 2.0}}\n")
     graph = Graph.load(tmp_path / "g.yaml")
     talker, listener = graph.nodes
     assert graph.env == {"GLOBAL": "1"}
@@ -99,11 +100,15 @@ def test_graph_file_to_command_lines(tmp_path, ros_env):
     ("nodes: [{package: p, executable: e, nmae: x}]", "unknown key(s) nmae"),
     ("nodes: [{package: p, executable: e}, {package: q, executable: e}]", "two nodes are named"),
     ("node: []", "unknown top-level key(s) node"),
+    ("nodes: [{package: p, executable: e, params_files: [a.yaml, nope.yaml]}]",
+     "nodes[0].params_files[1]: params file '{tmp}/nope.yaml' does not exist"),
 ])
 def test_graph_file_errors(tmp_path, text, message):
     (tmp_path / "g.yaml").write_text(text)
-    with pytest.raises(CommandError, match=message.replace("(", r"\(").replace(")", r"\)")):
+    (tmp_path / "a.yaml").write_text("e: {ros__parameters: {}}\n")
+    with pytest.raises(CommandError) as err:
         Graph.load(tmp_path / "g.yaml")
+    assert message.replace("{tmp}", str(tmp_path.resolve())) in str(err.value)
 
 
 def test_launch_with_unknown_executable_starts_nothing(tmp_path, ros_env, capsys):

@@ -87,6 +87,14 @@ def format_param_value(value: Any) -> str:
     raise CommandError(f"cannot pass {value!r} ({type(value).__name__}) as a ROS parameter")
 
 
+def missing_params_file(path: Path, where: str) -> None:
+    """CommandError naming ``where`` when the params file ``path`` is not a readable file (rclpy
+    would stop the node with a traceback)."""
+    if not path.is_file():
+        raise CommandError(f"{where}: params file {str(path)!r} "
+                           f"{'is not a file' if path.exists() else 'does not exist'}")
+
+
 def _str_map(value: Any, where: str) -> dict[str, str]:
     if value is None:
         return {}
@@ -156,9 +164,11 @@ class NodeSpec:
         if isinstance(files, (str, Path)):
             files = [files]
         paths = []
-        for f in files:
+        for i, f in enumerate(files):
             p = Path(str(f)).expanduser()
-            paths.append(p if p.is_absolute() else (base_dir / p).resolve())
+            p = p if p.is_absolute() else (base_dir / p).resolve()
+            missing_params_file(p, f"{where}.params_files[{i}]")
+            paths.append(p)
         parameters = data.get("parameters") or {}
         if not isinstance(parameters, Mapping):
             raise CommandError(f"{where}.parameters must be a mapping name: value")

@@ -54,7 +54,7 @@ from typing import TextIO
 
 import yaml
 
-from .graph import Graph, NodeSpec, graph_format
+from .graph import Graph, NodeSpec, graph_format, missing_params_file
 from .ros_env import (CommandError, DomainReservation, RosSession, reserve_domain_id,
                       ros_child_env)
 
@@ -302,6 +302,9 @@ class LaunchedGraph:
     def start(self) -> LaunchedGraph:
         # Resolve every executable before starting anything: a typo fails fast, nothing to stop.
         groups = self.graph.processes(self.compose)
+        for node in self.graph.nodes:  # a file gone since the graph was read: rclpy's traceback otherwise
+            for path in node.params_files:
+                missing_params_file(path, f"node {node.full_name!r}")
         commands = {g: members[0].command() if len(members) == 1 else compose_command(members)
                     for g, members in groups.items()}
         self._reservation = reserve_domain_id(self._requested_domain)

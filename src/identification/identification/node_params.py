@@ -102,6 +102,12 @@ def node_params() -> list[Param]:
           "averaged (the arm was not at rest: increase settle_time)", 0.0, 10.0, unit="rad"),
         P("mass.fixed_tolerance", 1.0e-3, "joints whose stops span less are held (grouping follows)",
           0.0, 10.0, unit="rad"),
+        # offline only (config/identification.yaml serves basesense identify too): the node takes its
+        # stops from its own motion program; declared so that the shared file is not refused
+        P("mass.min_stop_samples", 5, "offline only (basesense identify mass --min-stop-samples): groups of "
+          "fewer samples are motion; not used by the node", 1, 10**9),
+        P("mass.settle", 0, "offline only (basesense identify mass --settle): samples dropped at the start of "
+          "each stop; not used by the node", 0, 10**9),
         P("mass.axes", "all", "equations used: all, moments (Mx, My as eq 4.12) or a list like mx,my,fz"),
         _choices("mass.offset", "estimate", "sensor offsets: estimated as parameters, or none (zeroed readings)",
                  ("estimate", "none")),
