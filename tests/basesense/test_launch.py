@@ -288,3 +288,31 @@ def test_compose_refuses_a_node_that_runs_its_own_loop(tmp_path, ros_env):
     with pytest.raises(LaunchError, match=r"process 'graph' \(nodes /arm_sim, /ft_estimator\) exited \(exit code 2\)"):
         launched.start()
     assert "mode 'free' runs its own loop" in (tmp_path / "run" / "graph.log").read_text()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("compose", [False, True], ids=["own-process", "composed"])
+def test_a_misspelt_parameter_in_a_graph_fails_the_launch_naming_node_and_nearest_name(
+        tmp_path, ros_env, cli, compose):
+    """rclpy would ignore ``mdoe`` and run the node on its default mode: the node refuses it at
+    start-up and the launcher fails naming the node, the parameter and the nearest declared one."""
+    path = tmp_path / "graph.yaml"
+    path.write_text("nodes:\n  - {package: ft_estimator, executable: ft_estimator, parameters: {mdoe: tare}}\n")
+    result = cli("launch", str(path), "--run-dir", str(tmp_path / "run"), "--domain-id",
+                 str(ros_env.domain_id), *(["--compose"] if compose else []), timeout=120)
+    assert result.returncode == 1, result.stdout + result.stderr
+    assert "basesense launch: error: node '/ft_estimator'" in result.stderr, result.stderr
+    # it may die before the graph came up (its log's tail is shown) or after (its errors are)
+    assert re.search(r"(exited|failed) \(exit code 2\)", result.stderr), result.stderr
+    assert "[ft_estimator]: unknown parameter 'mdoe' (did you mean 'mode'?)" in result.stderr
+    assert "Traceback" not in result.stdout + result.stderr
+
+
+def test_a_graph_naming_a_missing_params_file_fails_before_starting_anything(tmp_path, ros_env, cli):
+    path = tmp_path / "graph.yaml"
+    path.write_text("nodes:\n  - {package: bs_fixture, executable: talker, params_files: [talker.yaml]}\n")
+    result = cli("launch", str(path), "--run-dir", str(tmp_path / "run"), "--domain-id", str(ros_env.domain_id))
+    assert result.returncode == 1
+    assert result.stderr == (f"basesense launch: error: {path}: nodes[0].params_files[0]: params file "
+                             f"'{tmp_path.resolve() / 'talker.yaml'}' does not exist\n")
+    assert not (tmp_path / "run").exists()

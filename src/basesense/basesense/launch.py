@@ -235,6 +235,14 @@ class NodeProcess:
     def join_output(self, timeout: float = 2.0) -> None:
         self._pump.join(timeout)
 
+    def last_errors(self, lines: int = 3) -> list[str]:
+        """The last ``[ERROR]``/``[FATAL]`` lines of the log (what the node said it died of)."""
+        try:
+            text = self.log_path.read_text(errors="replace")
+        except OSError:
+            return []
+        return [line for line in text.splitlines() if "[ERROR]" in line or "[FATAL]" in line][-lines:]
+
     def log_tail(self, lines: int = 15) -> str:
         try:
             return "\n".join(self.log_path.read_text(errors="replace").splitlines()[-lines:])
@@ -476,8 +484,10 @@ def launch(args: argparse.Namespace) -> int:
             signal.signal(s, handler)
     launched._say("stopped: " + ", ".join(f"{n} {describe_exit(c)}" for n, c in codes.items()))
     if dead is not None and dead.returncode != 0:
+        dead.join_output()
+        said = "".join(f"\n  {line}" for line in dead.last_errors())
         raise LaunchError(f"{dead.label} failed "
-                          f"({describe_exit(dead.returncode)}); log: {dead.log_path}",
+                          f"({describe_exit(dead.returncode)}); log: {dead.log_path}{said}",
                           dead.name, dead.returncode)
     return 0
 

@@ -110,9 +110,13 @@ class UnknownParameterError(ValueError):
 
 
 def nearest(name: str, names) -> str | None:
-    """The declared name closest to ``name`` (difflib ratio at least 0.6), or None."""
-    close = difflib.get_close_matches(name, sorted(names), n=1, cutoff=0.6)
-    return close[0] if close else None
+    """The declared name closest to ``name`` (difflib similarity ratio at least 0.6; of equally
+    close ones the first in sorted order), or None."""
+    def ratio(other: str) -> float:
+        return difflib.SequenceMatcher(None, name, other).ratio()
+
+    scored = sorted((-ratio(n), n) for n in set(names))
+    return scored[0][1] if scored and -scored[0][0] >= 0.6 else None
 
 
 def undeclared_overrides(node: Node) -> list[str]:
