@@ -320,6 +320,14 @@ def _dump(params: NodeParameters, args) -> int:
 
 
 def _load(params: NodeParameters, args) -> int:
+    """Set every parameter of the file the node declares and may change; list what was skipped and
+    why (to stderr): read-only ones (fixed at start-up: unchanged ones are harmless, as in a dump
+    loaded back; a different value needs a restart with --params-file), names the node does not
+    declare (with the nearest declared name), values of the wrong type, values the node refused.
+    Exit status 1 when anything of the file was not applied, 0 when only unchanged read-only
+    values were skipped."""
+    from basesense_ros.params import nearest
+
     wanted = read_params_file(args.file, params.node)
     names = list(wanted)
     descriptors = {d.name: d for d in params.descriptors(names)} if names else {}
@@ -329,18 +337,26 @@ def _load(params: NodeParameters, args) -> int:
             found = [d for d in params.descriptors([name]) if d.name == name]
             if found:
                 descriptors[name] = found[0]
-    current = dict(zip(names, params.values(names))) if names else {}
-    to_set, failures = {}, []
+    declared = None
+    known = [n for n in names if n in descriptors]  # get_parameters fails as a whole on an undeclared name
+    current = dict(zip(known, params.values(known))) if known else {}
+    to_set, failures, unchanged = {}, [], []
     for name, py in wanted.items():
         desc = descriptors.get(name)
         if desc is None:
-            failures.append(f"{name}: not declared on {params.node}")
+            declared = params.names() if declared is None else declared
+            near = nearest(name, declared)
+            failures.append(f"{name}: not declared on {params.node}"
+                            + (f" (did you mean '{near}'?)" if near else ""))
             continue
         value = python_to_value(py)
         if desc.read_only:
+            now = describe_value(current[name]) if name in current else "(unknown)"
             if name in current and value_to_python(current[name]) == py:
-                continue  # unchanged read-only value (e.g. from a dump): nothing to do
-            failures.append(f"{name}: read-only")
+                unchanged.append(f"{name}: read-only, value unchanged ({now})")
+            else:
+                failures.append(f"{name}: read-only (fixed at start-up, the node keeps {now}; restart it "
+                                f"with --params-file to change it)")
             continue
         try:
             to_set[name] = conform_value(value, desc, name, params.node, format_param_value(py))
@@ -351,9 +367,13 @@ def _load(params: NodeParameters, args) -> int:
             print(f"Set parameter {name} successful")
         else:
             failures.append(f"{name}: {reason or 'refused'}")
-    if failures:
-        raise CommandError(f"{len(failures)} parameter(s) of {args.file} not set on "
-                           f"{params.node}:\n  " + "\n  ".join(failures))
+    skipped = failures + unchanged
+    if skipped:
+        text = (f"skipped {len(skipped)} of the {len(names)} parameter(s) of {args.file} on "
+                f"{params.node}:\n  " + "\n  ".join(skipped))
+        if failures:
+            raise CommandError(f"{len(failures)} parameter(s) not set; {text}")
+        print(text, file=sys.stderr)
     return 0
 
 

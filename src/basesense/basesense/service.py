@@ -21,7 +21,6 @@ seconds is an error naming it (and the nearest service names).
 from __future__ import annotations
 
 import argparse
-import difflib
 import importlib
 import sys
 from typing import Any
@@ -70,13 +69,33 @@ def set_fields(msg, values: Any, where: str = "request"):
         if hasattr(current, "get_fields_and_field_types"):
             set_fields(current, value, f"{where}.{name}")
             continue
-        if isinstance(current, float) and isinstance(value, int) and not isinstance(value, bool):
+        kind = fields[name]
+        if kind in ("float", "double") and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)
+        if not _scalar_fits(kind, value):
+            raise CommandError(f"{where}.{name} is {kind}; {value!r} is not")
         try:
             setattr(msg, name, value)
         except (AssertionError, TypeError, ValueError):
-            raise CommandError(f"{where}.{name} is {fields[name]}; {value!r} is not") from None
+            raise CommandError(f"{where}.{name} is {kind}; {value!r} is not") from None
     return msg
+
+
+_INTEGERS = {"byte", "octet", "char", "int8", "uint8", "int16", "uint16", "int32", "uint32", "int64", "uint64"}
+
+
+def _scalar_fits(kind: str, value: Any) -> bool:
+    """Whether ``value`` has the Python type of a scalar field of ROS type ``kind`` (the generated
+    setters do not check all of them: a boolean field takes any object)."""
+    if kind == "boolean":
+        return isinstance(value, bool)
+    if kind in _INTEGERS:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if kind in ("float", "double"):
+        return isinstance(value, float)
+    if kind.startswith(("string", "wstring")):
+        return isinstance(value, str)
+    return True  # sequences, arrays: the setter checks them
 
 
 def parse_request(text: str | None) -> Any:
@@ -98,9 +117,11 @@ def services(session: RosSession, node: str | None = None) -> dict[str, list[str
 
 
 def _not_found(session: RosSession, service: str, timeout: float) -> CommandError:
+    from basesense_ros.params import nearest
+
     known = sorted(services(session))
-    near = difflib.get_close_matches(service, known, n=3, cutoff=0.6)
-    hint = (f"; did you mean {', '.join(near)}?" if near else
+    near = nearest(service, known)
+    hint = (f"; did you mean {near}?" if near else
             f"; services: {', '.join(s for s in known if not _is_parameter_service(s)) or '(none)'}")
     return CommandError(f"service {service!r} not found in ROS domain {session.domain_id} within "
                         f"{timeout:g} s{hint}")
@@ -134,13 +155,36 @@ def _list(args: argparse.Namespace) -> int:
     with RosSession("service", args.domain_id) as session:
         if args.node:
             session.require_node(args.node, args.timeout)
-        session.settle(min(args.timeout, 3.0))
+        _settle(session, args.timeout)
         found = services(session, args.node)
         for name, types in sorted(found.items()):
             if args.no_parameter_services and _is_parameter_service(name):
                 continue
+            if "/_" in name and not args.include_hidden_services:
+                continue
             print(f"{name} [{', '.join(types)}]" if args.show_types else name)
     return 0
+
+
+#: s without a change in the graph's nodes and services before ``list`` prints: Fast DDS here
+#: announced a second node's services 1.1 s after the first node's (0.5 s missed them)
+QUIET = 1.5
+
+
+def _settle(session: RosSession, max_seconds: float, quiet: float = QUIET) -> None:
+    """:meth:`RosSession.settle` with the services in the picture: wait until nodes and services
+    have not changed for ``quiet`` s (at most ``max_seconds``)."""
+    import time
+
+    end = time.monotonic() + max_seconds
+    seen, changed = None, time.monotonic()
+    while time.monotonic() < end:
+        now_seen = (tuple(session.node_names()), tuple(sorted(services(session))))
+        if now_seen != seen:
+            seen, changed = now_seen, time.monotonic()
+        elif seen[0] and time.monotonic() - changed >= quiet:
+            return
+        session.spin_once(0.05)
 
 
 def _type(args: argparse.Namespace) -> int:
@@ -208,10 +252,12 @@ def add_parser(subparsers) -> None:
     p = verbs.add_parser("list", help="the services in the graph (or of one node)")
     p.add_argument("--node", help="only the services of this node, e.g. /arm_sim")
     p.add_argument("-t", "--show-types", action="store_true", help="print each service's type")
+    p.add_argument("--include-hidden-services", action="store_true",
+                   help="also services of hidden nodes and hidden services (a name part starting with _)")
     p.add_argument("--no-parameter-services", action="store_true",
                    help="leave out the parameter services every node has (list_parameters, ...)")
-    add_ros_arguments(p, timeout=5.0, timeout_help="seconds to wait for the node (with --node) "
-                      "and at most 3 s for discovery to settle")
+    add_ros_arguments(p, timeout=5.0, timeout_help="seconds to wait at most for discovery to settle "
+                      f"(no change for {QUIET:g} s) and for the node (with --node)")
     p.set_defaults(func=_list)
 
     p = verbs.add_parser("type", help="the type of a service")
