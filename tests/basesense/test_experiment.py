@@ -123,7 +123,10 @@ def test_short_experiment_run_writes_a_valid_run_folder(tmp_path):
         assert len(series[topic].time) >= 240
     report = subprocess.run([sys.executable, "-m", "basesense.cli", "report", str(run)], capture_output=True,
                             text=True, check=True).stdout
-    assert "| torque |" in report and "(thesis 0.0013)" in report and "![tracking_joint_1.png]" in report
+    # 2 s of the experiment's 80: marked partial, the thesis' numbers (0.0013 deg) not beside it
+    assert doc["partial"].startswith("shortened with --duration to 2 s of the experiment's")
+    assert "| torque |" in report and "(partial run)" in report and "(thesis 0." not in report
+    assert "![tracking_joint_1.png]" in report
     assert json.loads((run / "results.json").read_text())["schema"] == "experiments.results/1"
 
 
@@ -151,3 +154,88 @@ def test_ctrl_c_stops_the_graph_and_closes_the_bag(tmp_path, processes, wait_for
     series = read(run / "bags" / "pd")
     for topic in ("joint_states", "base_wrench", "effort_command", "controller_state"):
         assert len(series[topic].time) > 100, topic
+
+
+def test_bad_arguments_leave_no_run_folder(tmp_path):
+    """Everything checkable is checked before the run folder exists: nothing is left behind."""
+    for args, message in ((["puma-fine-triangle", "--controller", "nosuch"],
+                           "experiment puma-fine-triangle has no controller ['nosuch']; it has ['pd', 'pid', 'torque']"),
+                          (["force-resolution", "--duration", "0.5"], "holds no ladder"),
+                          (["puma-fine-triangle", "--duration", "-1"], "--duration must be > 0 s, got -1.0")):
+        r = subprocess.run([sys.executable, "-m", "basesense.cli", "experiment", *args, "--out", str(tmp_path)],
+                           capture_output=True, text=True)
+        assert r.returncode == 1 and message in r.stderr and "Traceback" not in r.stderr, r.stderr
+        assert list(tmp_path.iterdir()) == [], args
+
+
+def test_a_run_that_fails_before_its_first_output_removes_its_folder(tmp_path, monkeypatch):
+    from basesense import experiment
+    from basesense.ros_env import CommandError
+
+    def fails(plan, run_dir, topics=None):
+        raise CommandError(f"{plan.controller}: the graph did not come up")
+
+    monkeypatch.setattr(experiment, "run_checked", fails)
+    with pytest.raises(CommandError, match="pd: the graph did not come up"):
+        experiment.run_experiment("puma-fine-triangle", None, ["pd"], 1, tmp_path)
+    assert list(tmp_path.iterdir()) == []
+
+    def fails_later(plan, run_dir, topics=None):
+        (run_dir / "bags" / plan.controller).mkdir(parents=True)
+        (run_dir / "bags" / plan.controller / "metadata.yaml").write_text("x")
+        raise CommandError(f"{plan.controller}: interrupted at sim time 1.00 s")
+
+    monkeypatch.setattr(experiment, "run_checked", fails_later)
+    with pytest.raises(CommandError):
+        experiment.run_experiment("puma-fine-triangle", None, ["pd"], 1, tmp_path)
+    (run,) = tmp_path.iterdir()  # what it wrote is kept, with the reason it ended
+    assert json.loads((run / "status.json").read_text()) == {
+        "status": "failed", "reason": "pd: interrupted at sim time 1.00 s"}
+
+
+def _run_folder(root, name, doc):
+    run = root / name
+    run.mkdir()
+    (run / "results.json").write_text(json.dumps(doc))
+    return run
+
+
+def test_report_marks_a_partial_run_and_leaves_the_thesis_out(tmp_path):
+    from basesense.report import newest_runs, report
+
+    doc = _doc()
+    doc.update(experiment="puma-fine-triangle", thesis={"source": "Table 2.1",
+               "controllers": {"pd": {"rms_error": 0.048}}, "comparisons": {"r": 37.0}})
+    complete = report([_run_folder(tmp_path, "a-20261201-000000", dict(doc, partial=None))], None)
+    assert "(thesis 0.048)" in complete and "| r | 2 ratio | 37 |" in complete and "partial" not in complete
+
+    reason = "shortened with --duration to 2 s of the experiment's 80 s: not comparable with the thesis"
+    text = report([_run_folder(tmp_path, "b-20261201-000000", dict(doc, partial=reason))], None)
+    assert "## puma-fine-triangle (partial run)" in text
+    assert f"**Partial run**: {reason}." in text
+    assert "thesis 0.048" not in text and "37" not in text and "| r | 2 ratio |" in text
+
+    # a results.json written before `partial` existed: judged by its duration against the catalog's
+    old = dict(doc, parameters={"duration_s": 2.0})
+    text = report([_run_folder(tmp_path, "c-20261201-000000", old)], None)
+    assert "(partial run)" in text and f"ran 2 s of the experiment's {CATALOG['puma-fine-triangle'].duration:g} s" in text
+    assert "thesis 0.048" not in text
+
+    # a newer run that ended without results is named, not reported
+    root = tmp_path / "runs"
+    root.mkdir()
+    _run_folder(root, "puma-fine-triangle-20261201-000000", dict(doc, partial=None))
+    unfinished = root / "puma-fine-triangle-20261202-000000"
+    unfinished.mkdir()
+    (unfinished / "status.json").write_text(json.dumps({"status": "interrupted", "reason": "pd: interrupted at "
+                                                         "sim time 3.00 s"}))
+    text = report(newest_runs(root), None)
+    assert ("A newer run `puma-fine-triangle-20261202-000000` has no results (interrupted: pd: interrupted at "
+            "sim time 3.00 s); not reported.") in text
+
+
+def test_results_schema_checks_partial():
+    assert results.validate(dict(_doc(), partial="shortened")) == []
+    assert results.validate(dict(_doc(), partial=None)) == []
+    assert results.validate(dict(_doc(), partial=3)) == [
+        "partial: expected null or the reason (a non-empty string), got 3"]
