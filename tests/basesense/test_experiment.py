@@ -151,6 +151,8 @@ def test_ctrl_c_stops_the_graph_and_closes_the_bag(tmp_path, processes, wait_for
     assert "pd: interrupted at sim time" in out and "the bag so far closed" in out, out[-2000:]
     assert "Traceback" not in out, out[-3000:]
     assert all(pid_gone(pid) for pid in pids)
+    status = json.loads((run / "status.json").read_text())  # what `basesense report` names it by
+    assert status["status"] == "interrupted" and status["reason"].startswith("pd: interrupted at sim time")
     series = read(run / "bags" / "pd")
     for topic in ("joint_states", "base_wrench", "effort_command", "controller_state"):
         assert len(series[topic].time) > 100, topic
