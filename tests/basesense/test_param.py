@@ -76,7 +76,8 @@ def test_set_bad_value_type_names_the_expected_type(talker, cli):
             "such as 3") in result.stderr
     result = cli("param", "set", "/talker", "gian", "1.0")
     assert result.returncode == 1
-    assert "parameter 'gian' is not declared on /talker; parameters: count, gain," in result.stderr
+    assert ("parameter 'gian' is not declared on /talker (did you mean 'gain'?); parameters: count, gain,"
+            in result.stderr)
 
 
 def test_node_not_found_lists_the_nodes(talker, cli):

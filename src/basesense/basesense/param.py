@@ -202,8 +202,13 @@ class NodeParameters:
     def descriptor(self, name: str):
         found = [d for d in self.descriptors([name]) if d.name == name]
         if not found:
-            raise CommandError(f"parameter {name!r} is not declared on {self.node}; parameters: "
-                               f"{', '.join(self.names()) or '(none)'}")
+            from basesense_ros.params import nearest
+
+            names = self.names()
+            near = nearest(name, names)
+            raise CommandError(f"parameter {name!r} is not declared on {self.node}"
+                               + (f" (did you mean {near!r}?)" if near else "")
+                               + f"; parameters: {', '.join(names) or '(none)'}")
         return found[0]
 
     def set(self, values: dict[str, Any]) -> list[tuple[str, bool, str]]:

@@ -133,7 +133,7 @@ def unknown_parameters_message(unknown: list[str], declared) -> str:
     for name in unknown:
         near = nearest(name, declared)
         parts.append(f"'{name}' (did you mean '{near}'?)" if near else
-                     f"'{name}' (no declared parameter is close; `basesense param list` lists them)")
+                     f"'{name}' (no declared parameter is close)")
     return f"unknown parameter{'s' if len(parts) > 1 else ''} " + ", ".join(parts)
 
 
