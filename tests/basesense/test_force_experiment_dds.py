@@ -1,7 +1,8 @@
 """``basesense experiment force-step`` end to end over DDS (lockstep, own domain, nodes ended by pid
 by the launcher): results.json, plots and bag, the metrics equal to the offline library's for the
 same law (lockstep is deterministic, and the force_controller node runs the offline bench's
-sequence), the issue-6 targets, and the report beside the thesis' numbers."""
+sequence), the issue-6 targets, and the report (the run is 10 s of the experiment's 20: marked
+partial, without the thesis' numbers beside it)."""
 import subprocess
 import sys
 
@@ -66,4 +67,5 @@ def test_force_step_run_folder_has_plots_bag_and_report(run):
     assert len(series["force_state"].time) >= round((DURATION + 1.0) / 0.008)
     report = subprocess.run([sys.executable, "-m", "basesense.cli", "report", str(run)], capture_output=True,
                             text=True, check=True).stdout
-    assert "## force-step" in report and "| pole |" in report and "(thesis 1.54)" in report
+    assert doc["partial"].startswith(f"shortened with --duration to {DURATION:g} s of the experiment's 20 s")
+    assert "## force-step (partial run)" in report and "| pole |" in report and "(thesis 1.54)" not in report
