@@ -84,6 +84,9 @@ def test_services_and_param_load_against_live_nodes(tmp_path, ros_env, processes
     result = cli("service", "call", "/arm_sim/attach_payload", "{dat: true}")
     assert result.returncode == 1
     assert result.stderr == "basesense service: error: request has no field 'dat'; its fields: data\n"
+    result = cli("service", "call", "/arm_sim/attach_payload", "std_srvs/Trigger")
+    assert result.stderr == ("basesense service: error: service /arm_sim/attach_payload is of type "
+                             "std_srvs/srv/SetBool, not std_srvs/Trigger\n")
     result = cli("service", "call", "/arm_sim/atach_payload", "--timeout", "2")
     assert result.returncode == 1
     assert result.stderr == (f"basesense service: error: service '/arm_sim/atach_payload' not found in ROS "

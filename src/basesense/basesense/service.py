@@ -147,6 +147,12 @@ def wait_for_service(session: RosSession, service: str, timeout: float) -> str:
     return types[0]
 
 
+def _canonical(type_name: str) -> str:
+    """``std_srvs/Trigger`` -> ``std_srvs/srv/Trigger``."""
+    parts = type_name.strip("/").split("/")
+    return "/".join([parts[0], "srv", parts[1]]) if len(parts) == 2 else "/".join(parts)
+
+
 def _full_service(name: str) -> str:
     return name if name.startswith("/") else "/" + name
 
@@ -198,7 +204,10 @@ def _type(args: argparse.Namespace) -> int:
 def call_service(session: RosSession, service: str, type_name: str | None, request: Any,
                  timeout: float):
     """Send one request to ``service``; ``(request message, response message)``."""
-    type_name = type_name or wait_for_service(session, service, timeout)
+    offered = wait_for_service(session, service, timeout)
+    if type_name is not None and _canonical(type_name) != offered:
+        raise CommandError(f"service {service} is of type {offered}, not {type_name}")
+    type_name = type_name or offered
     srv = import_service_type(type_name)
     message = set_fields(srv.Request(), request)
     client = session.node.create_client(srv, service)
