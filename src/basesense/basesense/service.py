@@ -13,10 +13,10 @@ are the same). The request is a YAML mapping of the request's fields (nested map
 messages, omitted fields keep their defaults); an unknown field or a value of the wrong type is
 refused naming the field. The nodes' own services are std_srvs: Trigger (arm_sim ~/start, ~/reset,
 ~/emergency_stop, ~/rearm; joint_controller and force_controller ~/emergency_stop, ~/rearm;
-ft_estimator ~/tare; identification ~/start) and SetBool (arm_sim
-~/attach_payload, ~/enable_surface). The exit status is 0 once a response came, whatever it says
-(as ros2 service call); a service that does not appear, or does not answer, within --timeout
-seconds is an error naming it (and the nearest service names).
+ft_estimator ~/tare; identification ~/start) and SetBool (arm_sim ~/attach_payload,
+~/enable_surface). The exit status is 0 once a response came, whatever it says (as ros2 service
+call); a service that does not appear, or does not answer, within --timeout seconds is an error
+naming it (and the nearest service name).
 """
 
 from __future__ import annotations
