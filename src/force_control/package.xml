@@ -9,11 +9,13 @@
   <exec_depend>arm_description</exec_depend>
   <exec_depend>basesense_ros</exec_depend>
   <exec_depend>joint_controllers</exec_depend>
+  <exec_depend>ft_estimator</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <export>
