@@ -41,7 +41,7 @@ grep -q "basesense-env" "$venv/bin/activate" || \
 "$venv/bin/python" - <<'PY'
 from ament_index_python.packages import get_package_prefix
 for pkg in ("arm_description", "basesense_ros", "ft_estimator", "joint_controllers", "force_control", "identification",
-            "fault_injection", "arm_sim", "experiments", "basesense"):
+            "fault_injection", "contact_sensing", "arm_sim", "experiments", "basesense"):
     get_package_prefix(pkg)
 print("[setup] ok: every basesense package is in the ament index")
 PY
