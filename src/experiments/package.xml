@@ -13,6 +13,7 @@
   <exec_depend>force_control</exec_depend>
   <exec_depend>identification</exec_depend>
   <exec_depend>fault_injection</exec_depend>
+  <exec_depend>contact_sensing</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

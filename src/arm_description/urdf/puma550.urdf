@@ -124,6 +124,10 @@
       <mass value="12.0"/>
       <inertia ixx="0.20" ixy="0" ixz="0" iyy="0.20" iyz="0" izz="0.339152"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="0 0 0.295" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.09" length="0.59"/></geometry>
+    </collision>
   </link>
 
   <!-- ================================================================ joint 2: shoulder -->
@@ -150,6 +154,10 @@
       <mass value="17.40"/>
       <inertia ixx="0.130" ixy="0" ixz="0" iyy="0.539" iyz="0" izz="0.524"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="-0.215 0.265 0" rpy="0 0 0"/>
+      <geometry><box size="0.57 0.12 0.14"/></geometry>
+    </collision>
   </link>
 
   <!-- ================================================================ joint 3: elbow -->
@@ -181,6 +189,10 @@
       <mass value="4.80"/>
       <inertia ixx="0.080" ixy="0" ixz="0" iyy="0.086" iyz="0" izz="0.0125"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="0 -0.0985 -0.15" rpy="0 0 0"/>
+      <geometry><box size="0.10 0.11 0.42"/></geometry>
+    </collision>
   </link>
 
   <!-- ================================================================ joint 4: wrist roll -->
@@ -208,6 +220,10 @@
       <mass value="0.82"/>
       <inertia ixx="1.8e-3" ixy="0" ixz="0" iyy="1.8e-3" iyz="0" izz="1.3e-3"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="0 0 0.045" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.04"/></geometry>
+    </collision>
   </link>
 
   <!-- ================================================================ joint 5: wrist pitch -->
@@ -231,6 +247,10 @@
       <mass value="0.34"/>
       <inertia ixx="0.3e-3" ixy="0" ixz="0" iyy="0.4e-3" iyz="0" izz="0.3e-3"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="0 0 -0.03" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.03" length="0.04"/></geometry>
+    </collision>
   </link>
 
   <!-- ================================================================ tool and payload -->
@@ -252,6 +272,10 @@
       <mass value="0.09"/>
       <inertia ixx="0.15e-3" ixy="0" ixz="0" iyy="0.15e-3" iyz="0" izz="0.04e-3"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="0 0 0.03" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.03" length="0.06"/></geometry>
+    </collision>
   </link>
 
   <joint name="payload_joint" type="fixed">

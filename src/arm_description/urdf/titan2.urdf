@@ -91,6 +91,10 @@
       <mass value="14.0"/>
       <inertia ixx="0.12" ixy="0" ixz="0" iyy="0.12" iyz="0" izz="0.08"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="0 0 0.065" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.10" length="0.13"/></geometry>
+    </collision>
   </link>
 
   <!-- ================================================================ joint 2: shoulder pitch -->
@@ -114,6 +118,10 @@
       <mass value="20.0"/>
       <inertia ixx="0.05" ixy="0" ixz="0" iyy="0.53" iyz="0" izz="0.53"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="-0.25 0.07 0" rpy="0 0 0"/>
+      <geometry><box size="0.56 0.12 0.14"/></geometry>
+    </collision>
   </link>
 
   <!-- ================================================================ joint 3: elbow pitch -->
@@ -137,6 +145,10 @@
       <mass value="16.0"/>
       <inertia ixx="0.87" ixy="0" ixz="0" iyy="0.87" iyz="0" izz="0.03"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="0 -0.07 -0.40" rpy="0 0 0"/>
+      <geometry><box size="0.12 0.12 0.66"/></geometry>
+    </collision>
   </link>
 
   <!-- ================================================================ joint 4: wrist pitch -->
@@ -158,6 +170,10 @@
       <mass value="6.0"/>
       <inertia ixx="0.018" ixy="0" ixz="0" iyy="0.018" iyz="0" izz="0.011"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="0 0.06 -0.08" rpy="0 0 0"/>
+      <geometry><box size="0.10 0.10 0.12"/></geometry>
+    </collision>
   </link>
 
   <!-- ================================================================ joint 5: wrist yaw -->
@@ -178,6 +194,10 @@
       <mass value="4.5"/>
       <inertia ixx="0.010" ixy="0" ixz="0" iyy="0.010" iyz="0" izz="0.006"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="0 0 -0.07" rpy="0 0 0"/>
+      <geometry><box size="0.09 0.09 0.10"/></geometry>
+    </collision>
   </link>
 
   <!-- ================================================================ joint 6: wrist roll -->
@@ -199,6 +219,10 @@
       <mass value="4.5"/>
       <inertia ixx="0.026" ixy="0" ixz="0" iyy="0.026" iyz="0" izz="0.006"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="0 0 -0.13" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.05" length="0.20"/></geometry>
+    </collision>
   </link>
 
   <!-- ================================================================ tool and payload -->
@@ -216,6 +240,10 @@
       <mass value="1e-6"/>
       <inertia ixx="1e-9" ixy="0" ixz="0" iyy="1e-9" iyz="0" izz="1e-9"/>
     </inertial>
+    <collision>  <!-- chosen: a simple shell around the link for contact isolation (contact_sensing); kept clear of the neighbouring links' shells -->
+      <origin xyz="0 0 0.025" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.05"/></geometry>
+    </collision>
   </link>
 
   <joint name="payload_joint" type="fixed">

@@ -1,0 +1,302 @@
+"""The offline twin of contact sensing (issue 14): arm motions, scripted contacts, the base sensor.
+
+ROS-free and without physics steps, so that the acceptance tests can run hundreds of contacts in
+seconds. The arm's TRUE motion (q, q̇, q̈, mutually consistent) is a stiff position loop following a
+trajectory: the desired position passed through a critically damped second-order response
+(``servo_hz``), integrated at 1 kHz and sampled at the control period; it stands for the closed
+loop of the position experiments (their controllers track within millidegrees). The sensor reads the
+base wrench of the TRUE model (URDF parameters) for that motion, plus every scripted contact
+(F, p x F) (Newton-Euler of the whole arm: exact for the given motion), plus seeded Gaussian noise;
+the encoder quantizes q. The estimator sees only the encoder and the sensor, and its model has
+the IDENTIFIED parameters (:func:`perturbed_parameters`).
+
+Motions: :func:`experiment_motions` (the position experiments' trajectories, from the catalog) and
+:func:`fast_motion` (every joint at up to 60 deg/s).
+"""
+from __future__ import annotations
+
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from arm_description import urdf_path
+from arm_description.model import ArmModel
+
+DEG = np.pi / 180.0
+NOISE = np.array([0.5, 0.5, 0.5, 0.05, 0.05, 0.05])  # the issue's sensor noise (N, N·m)
+ROBOTS = {"puma550": {"period": 0.008, "encoder": 1.0123e-4, "q0": [-3.1416, 0.0, -1.5708, 0.0, 0.0]},
+          "titan2": {"period": 0.007, "encoder": 1.5184e-3, "q0": [0.0, -0.3, -1.2, 0.0, 0.0, 0.0]}}
+
+
+@dataclass
+class Motion:
+    """A true joint motion sampled at the control period: t (N,), q, v, a (N, n)."""
+
+    name: str
+    robot: str
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+
+    @property
+    def max_speed_deg_s(self) -> float:
+        """The fastest joint speed of the motion (deg/s)."""
+        return float(np.abs(self.v).max() / DEG)
+
+
+@dataclass(frozen=True)
+class Contact:
+    """A scripted contact: force (3,) N in the sensor frame at ``point`` (3,) in the frame of
+    ``link``'s body, from ``start`` for ``duration`` s (the point moves with the link)."""
+
+    link: str
+    point: np.ndarray
+    force: np.ndarray
+    start: float
+    duration: float = np.inf
+
+
+@dataclass
+class Recording:
+    """What the estimator sees (t, encoder q (N, n), measured wrench (N, 6)) and the truth (the
+    contact wrench (N, 6) about the sensor centre, the contact point (N, 3) in the sensor frame)."""
+
+    motion: Motion
+    q_encoder: np.ndarray
+    measured: np.ndarray
+    contact_wrench: np.ndarray
+    contact_point: np.ndarray = field(default=None)
+
+
+def smootherstep(x) -> np.ndarray:
+    """0 -> 1 for x in [0, 1] with zero first and second derivatives at both ends (6x^5 - 15x^4 + 10x^3):
+    a motion that starts from rest with a bounded jerk."""
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * x * (x * (6 * x - 15) + 10)
+
+
+def servo(desired: np.ndarray, period: float, servo_hz: float = 20.0, substeps: int = 8) -> tuple:
+    """(q, v, a) (N, n): the critically damped second-order response to the desired positions (N, n)
+    sampled at ``period`` and interpolated linearly between samples (so that the acceleration is
+    continuous), integrated with ``substeps`` semi-implicit Euler steps per period, starting at rest
+    on the first desired position."""
+    wn = 2 * np.pi * servo_hz
+    h = period / substeps
+    q = desired[0].copy()
+    v = np.zeros_like(q)
+    Q, V, A = (np.empty_like(desired) for _ in range(3))
+    for k in range(desired.shape[0]):
+        Q[k], V[k], A[k] = q, v, wn * wn * (desired[k] - q) - 2 * wn * v
+        nxt = desired[min(k + 1, desired.shape[0] - 1)]
+        for i in range(substeps):
+            target = desired[k] + (nxt - desired[k]) * (i / substeps)
+            v = v + h * (wn * wn * (target - q) - 2 * wn * v)
+            q = q + h * v
+    return Q, V, A
+
+
+def fast_motion(robot: str, speed_deg_s: float = 60.0, duration: float = 6.0, ramp: float = 2.0) -> Motion:
+    """Every joint at once: q_i = q0_i + A_i e(t) sin(w t + phi_i) - A_i e(t) sin(phi_i), peak speed
+    ``speed_deg_s`` (A w), w = 2 rad/s, with an envelope e rising over ``ramp`` s from rest (:func:`smootherstep`)."""
+    spec = ROBOTS[robot]
+    period = spec["period"]
+    q0 = np.array(spec["q0"])
+    n = q0.size
+    w = 2.0
+    A = speed_deg_s * DEG / w * np.ones(n)
+    phi = np.linspace(0.0, np.pi, n, endpoint=False)
+    t = np.arange(int(round(duration / period))) * period
+    e = smootherstep(t / ramp)
+    desired = q0 + A * e[:, None] * (np.sin(w * t[:, None] + phi) - np.sin(phi))
+    fine = np.gradient(desired, t, axis=0)  # the envelope adds to A w: scale to the peak speed asked
+    desired = q0 + (desired - q0) * (speed_deg_s * DEG / np.abs(fine).max())
+    q, v, a = servo(desired, period)
+    return Motion(f"{robot}-multi-joint-{speed_deg_s:g}deg_s", robot, t, q, v, a)
+
+
+def calibration_motion(robot: str, speed_deg_s: float = 60.0, duration: float = 16.0, seed: int = 11) -> Motion:
+    """The free-motion run the residual band is fitted on (``contact_sensing.calibrate``): every joint
+    a sum of two sines (1.3 and 3.1 rad/s, seeded phases; not the frequencies of :func:`fast_motion`),
+    from rest, peak joint speed ``speed_deg_s``, then the same at a twentieth of the speed."""
+    spec = ROBOTS[robot]
+    period = spec["period"]
+    q0 = np.array(spec["q0"])
+    rng = np.random.default_rng(seed)
+    t = np.arange(int(round(duration / period))) * period
+    e = smootherstep((t - 0.3) / 2.0)  # 0.3 s at rest (the tare), then from rest over 2 s
+    phases = rng.uniform(0, 2 * np.pi, size=(2, q0.size))
+    wave = np.sin(1.3 * t[:, None] + phases[0]) + 0.5 * np.sin(3.1 * t[:, None] + phases[1])
+    wave = e[:, None] * (wave - wave[0])
+    slow = (1.0 - 0.95 * smootherstep((t - duration / 2) / 2.0 + 0.5))[:, None]  # to 1/20 of the speed
+    fine = np.gradient(wave, t, axis=0)
+    desired = q0 + wave * slow * (speed_deg_s * DEG / np.abs(fine).max())
+    q, v, a = servo(desired, period)
+    return Motion(f"{robot}-calibration", robot, t, q, v, a)
+
+
+def experiment_motions() -> list[Motion]:
+    """The position experiments' trajectories (the catalog's, built as the joint_controller node
+    builds them, from the arm_sim initial positions of the experiment), over their durations.
+    ``puma-torque-tracking`` tracks a torque below static friction: its motion is a hold. The
+    ``titan-payload`` motion is run without its payload (the payload estimate is another part of
+    issue 14)."""
+    from arm_sim.config import offline_config
+    from experiments.catalog import CATALOG, TorqueExperiment
+    from experiments.paths import config_root
+    from experiments.plan import write_params
+    from joint_controllers.config import offline_values, trajectory_spec
+    from joint_controllers.trajectories import build
+
+    out = []
+    for name, exp in CATALOG.items():
+        if exp.robot not in ROBOTS or not hasattr(exp, "trajectory") or getattr(exp, "cartesian", None) is None \
+                and not hasattr(exp, "joints"):
+            continue
+        if exp.name.startswith(("puma-force", "titan-force")) or "force" in type(exp).__name__.lower():
+            continue
+        controller = exp.controllers[-1]
+        plan = exp.plan(controller, exp.robot, 1, config_root())
+        with tempfile.TemporaryDirectory() as tmp:
+            files = write_params(Path(tmp), plan)
+            cfg, model = offline_config(str(files["arm_sim"]))
+            values, _ = offline_values(str(files["joint_controller"]))
+        period = cfg.control_period
+        t = np.arange(int(round(exp.duration / period))) * period
+        q0 = np.asarray(cfg.initial_positions, dtype=float)
+        if isinstance(exp, TorqueExperiment):
+            desired = np.tile(q0, (t.size, 1))
+        else:
+            traj = build(trajectory_spec(values), q0, model.joint_names, model)
+            desired = np.array([traj.sample(tk).position for tk in t])
+        q, v, a = servo(desired, period)
+        out.append(Motion(name, exp.robot, t, q, v, a))
+    return out
+
+
+def perturbed_parameters(model: ArmModel, seed: int, mass: float = 0.01, com: float = 0.005,
+                         inertia: float = 0.10) -> dict:
+    """A parameter document (the layout of :mod:`ft_estimator.identified`) standing for identified
+    parameters: every moving link's URDF mass scaled by 1 + N(0, ``mass``), its centre of mass moved
+    by N(0, ``com``) m per axis, its inertia's diagonal scaled by 1 + N(0, ``inertia``) (seeded).
+
+    This is NOT the output of an identification run: it is a perturbation of the size such a run
+    leaves (the base-sensor mass identification of ch. 4 recovers masses to about 1 % and first
+    moments to millimetres, inertias less well), chosen so that the estimator never has the true
+    parameters."""
+    import xml.etree.ElementTree as ET
+
+    rng = np.random.default_rng(seed)
+    root = ET.fromstring(model.urdf_xml)
+    links = {}
+    moving = {model.model.frames[f].name for f in range(len(model.model.frames))
+              if model.model.frames[f].parentJoint > 0}
+    for link in root.findall("link"):
+        name, inertial = link.get("name"), link.find("inertial")
+        if inertial is None or name not in moving:
+            continue
+        m = float(inertial.find("mass").get("value"))
+        if m < 1e-3:
+            continue
+        origin = inertial.find("origin")
+        c = np.array([float(x) for x in origin.get("xyz", "0 0 0").split()]) if origin is not None else np.zeros(3)
+        I = {k: float(inertial.find("inertia").get(k, 0.0)) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
+        scale = 1.0 + inertia * rng.normal(size=3)
+        links[name] = {"mass": m * (1.0 + mass * rng.normal()),
+                       "com": (c + com * rng.normal(size=3)).tolist(),
+                       "inertia": [I["ixx"] * scale[0], I["ixy"], I["ixz"], I["iyy"] * scale[1], I["iyz"],
+                                   I["izz"] * scale[2]]}
+    return {"links": links}
+
+
+def models(robot: str, seed: int = 7) -> tuple[ArmModel, ArmModel]:
+    """(true model, identified model) of ``robot``: the URDF, and the URDF with
+    :func:`perturbed_parameters` applied."""
+    from ft_estimator.identified import parse_parameters
+
+    true = ArmModel.from_urdf(urdf_path(robot))
+    ident = ArmModel.from_urdf(urdf_path(robot))
+    parse_parameters(perturbed_parameters(true, seed), f"perturbed({robot}, seed {seed})").apply(ident)
+    return true, ident
+
+
+def record(true: ArmModel, motion: Motion, contacts=(), noise=NOISE, seed: int = 0,
+           encoder: float | None = None) -> Recording:
+    """The sensor and encoder readings of ``motion`` with ``contacts`` (module docstring)."""
+    rng = np.random.default_rng(seed)
+    N = motion.t.size
+    res = ROBOTS[motion.robot]["encoder"] if encoder is None else encoder
+    q_enc = np.round(motion.q / res) * res if res > 0 else motion.q.copy()
+    measured = np.array([true.base_wrench(motion.q[k], motion.v[k], motion.a[k]) for k in range(N)])
+    contact = np.zeros((N, 6))
+    point = np.full((N, 3), np.nan)
+    if contacts:
+        frames = {c.link for c in contacts}
+        body_of = {name: true.model.frames[true.model.getFrameId(name)].parentJoint for name in frames}
+        Rs, ps, _ = true.body_placements_batch(motion.q)
+        for c in contacts:
+            on = (motion.t >= c.start) & (motion.t < c.start + c.duration)
+            j = body_of[c.link] - 1
+            p = ps[on, j] + np.einsum("nij,j->ni", Rs[on, j], np.asarray(c.point, float))
+            F = np.broadcast_to(np.asarray(c.force, float), p.shape)
+            contact[on, :3] += F
+            contact[on, 3:] += np.cross(p, F)
+            point[on] = p
+    measured = measured + contact + rng.normal(size=(N, 6)) * np.asarray(noise, float)
+    return Recording(motion, q_enc, measured, contact, point)
+
+
+def contact_point(model: ArmModel, q, contact: Contact) -> np.ndarray:
+    """Where ``contact``'s point is in the sensor frame at q (3,)."""
+    body = model.model.frames[model.model.getFrameId(contact.link)].parentJoint
+    Rs, ps, _ = model.body_placements_batch(np.asarray(q, float)[None, :])
+    return ps[0, body - 1] + Rs[0, body - 1] @ np.asarray(contact.point, float)
+
+
+def with_contact(residual, wrench):
+    """The residual of the same sample with the contact wrench (6,) added to the measurement: the
+    residual is linear in the measured wrench (the prediction depends on q only)."""
+    from dataclasses import replace
+
+    return replace(residual, wrench=residual.wrench + np.asarray(wrench, float))
+
+
+def random_contact(geometry, motion: Motion, rng: np.random.Generator, force_range=(10.0, 100.0),
+                   cone_deg: float = 70.0, after: float = 2.5, before: float = 0.5,
+                   clearance: float = 0.03) -> tuple[Contact, int]:
+    """A random single contact during ``motion`` and its onset sample: onset uniform in
+    [``after``, end - ``before``] s; link uniform among the links with geometry; point uniform over
+    that link's surface, not inside another link's shape at the onset; force magnitude uniform in
+    ``force_range`` N, direction uniform within ``cone_deg`` of the inward normal (a contact pushes;
+    70 deg is a friction coefficient up to 2.7), fixed in the sensor frame while the point moves with
+    the link; the object that pushes comes from outside: no other link on the line of the force within
+    ``clearance`` m before the point (the room an object needs; ``contact_sensing.isolation``)."""
+    from contact_sensing.geometry import distance_to_point, line_interval, sample_surface, surface_normal
+
+    ks = np.flatnonzero((motion.t >= after) & (motion.t <= motion.t[-1] - before))
+    while True:
+        k0 = int(rng.choice(ks))
+        link = geometry.links[rng.integers(len(geometry.links))]
+        shapes = [s for s in geometry.shapes if s.link == link]
+        areas = np.array([s.surface_area() for s in shapes])
+        shape = shapes[rng.choice(len(shapes), p=areas / areas.sum())]
+        local = sample_surface(shape, rng)
+        placed = geometry.place(motion.q[k0])
+        Rb, pb = geometry.body_frames(motion.q[k0])
+        x = pb[shape.body - 1] + Rb[shape.body - 1] @ local
+        if any(s.link != link and distance_to_point(s, R, c, x[None])[0] < 1e-3 for s, R, c in placed):
+            continue
+        R, c = next((R, c) for s, R, c in placed if s is shape)
+        inward = -surface_normal(shape, R, c, x)
+        while True:
+            u = rng.normal(size=3)
+            u /= np.linalg.norm(u)
+            if u @ inward >= np.cos(np.radians(cone_deg)):
+                break
+        crossings = [line_interval(s, Rs, cs, x, u) for s, Rs, cs in placed if s.link != link]
+        if any(h is not None and h[0] < 0.0 and h[1] > -clearance for h in crossings):
+            continue
+        force = u * rng.uniform(*force_range)
+        return Contact(link, local, force, float(motion.t[k0])), k0
