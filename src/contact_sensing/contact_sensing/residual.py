@@ -95,9 +95,11 @@ class ResidualModel:
         """The largest |W_dyn| (6,) per axis over the last ``hold`` s, ``dynamic`` at t included."""
         env = self._envelope
         env.append((t, np.abs(dynamic)))
-        while env and env[0][0] < t - self.hold:
+        while env[0][0] < t - self.hold:
             env.popleft()
-        return np.max([d for _, d in env], axis=0)
+        if len(env) == 1:
+            return env[0][1]
+        return np.max(np.array([d for _, d in env]), axis=0)
 
     def update(self, t: float, q, measured) -> Residual:
         """The residual of the sample (t s, q rad (n,), measured wrench (6,) N, N·m)."""

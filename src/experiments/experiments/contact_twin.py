@@ -78,23 +78,30 @@ def smootherstep(x) -> np.ndarray:
     return x * x * x * (x * (6 * x - 15) + 10)
 
 
-def servo(desired: np.ndarray, period: float, servo_hz: float = 20.0, substeps: int = 8) -> tuple:
-    """(q, v, a) (N, n): the critically damped second-order response to the desired positions (N, n)
-    sampled at ``period`` and interpolated linearly between samples (so that the acceleration is
-    continuous), integrated with ``substeps`` semi-implicit Euler steps per period, starting at rest
-    on the first desired position."""
+def servo(desired: np.ndarray, period: float, servo_hz: float = 20.0) -> tuple:
+    """(q, v, a) (N, n): the critically damped second-order response (natural frequency ``servo_hz``)
+    to the desired positions (N, n) sampled at ``period`` and interpolated linearly between samples
+    (so that the acceleration is continuous), discretised exactly (matrix exponential with a
+    first-order hold), starting at rest on the first desired position."""
+    from scipy.linalg import expm
+
     wn = 2 * np.pi * servo_hz
-    h = period / substeps
-    q = desired[0].copy()
-    v = np.zeros_like(q)
-    Q, V, A = (np.empty_like(desired) for _ in range(3))
-    for k in range(desired.shape[0]):
-        Q[k], V[k], A[k] = q, v, wn * wn * (desired[k] - q) - 2 * wn * v
-        nxt = desired[min(k + 1, desired.shape[0] - 1)]
-        for i in range(substeps):
-            target = desired[k] + (nxt - desired[k]) * (i / substeps)
-            v = v + h * (wn * wn * (target - q) - 2 * wn * v)
-            q = q + h * v
+    # state (q, v, d, d'): q'' = wn² (d - q) - 2 wn q', d' constant over a period
+    M = np.zeros((4, 4))
+    M[0, 1] = 1.0
+    M[1, 0], M[1, 1], M[1, 2] = -wn * wn, -2 * wn, wn * wn
+    M[2, 3] = 1.0
+    E = expm(M * period)
+    N = desired.shape[0]
+    slope = np.zeros_like(desired)
+    slope[:-1] = np.diff(desired, axis=0) / period
+    Q, V = np.empty_like(desired), np.empty_like(desired)
+    q, v = desired[0].copy(), np.zeros(desired.shape[1])
+    for k in range(N):
+        Q[k], V[k] = q, v
+        d, s = desired[k], slope[k]
+        q, v = E[0, 0] * q + E[0, 1] * v + E[0, 2] * d + E[0, 3] * s, E[1, 0] * q + E[1, 1] * v + E[1, 2] * d + E[1, 3] * s
+    A = wn * wn * (desired - Q) - 2 * wn * V
     return Q, V, A
 
 
@@ -137,17 +144,18 @@ def calibration_motion(robot: str, speed_deg_s: float = 60.0, duration: float = 
     return Motion(f"{robot}-calibration", robot, t, q, v, a)
 
 
-def experiment_motions() -> list[Motion]:
+def experiment_motions(stride: float = 0.05) -> list[Motion]:
     """The position experiments' trajectories (the catalog's, built as the joint_controller node
     builds them, from the arm_sim initial positions of the experiment), over their durations.
     ``puma-torque-tracking`` tracks a torque below static friction: its motion is a hold. The
     ``titan-payload`` motion is run without its payload (the payload estimate is another part of
     issue 14)."""
     from arm_sim.config import offline_config
+    from basesense_ros.param_spec import flatten
     from experiments.catalog import CATALOG, TorqueExperiment
     from experiments.paths import config_root
     from experiments.plan import write_params
-    from joint_controllers.config import offline_values, trajectory_spec
+    from joint_controllers.config import base_params, trajectory_spec
     from joint_controllers.trajectories import build
 
     out = []
@@ -162,7 +170,11 @@ def experiment_motions() -> list[Motion]:
         with tempfile.TemporaryDirectory() as tmp:
             files = write_params(Path(tmp), plan)
             cfg, model = offline_config(str(files["arm_sim"]))
-            values, _ = offline_values(str(files["joint_controller"]))
+        # the trajectory parameters alone (the node's defaults and the experiment's values; the
+        # gains, whose design takes seconds, do not shape the desired motion)
+        values = {p.name: p.default for p in base_params()}
+        given = flatten(plan.params["joint_controller"])
+        values.update({k: v for k, v in given.items() if k.startswith("trajectory.")})
         period = cfg.control_period
         t = np.arange(int(round(exp.duration / period))) * period
         q0 = np.asarray(cfg.initial_positions, dtype=float)
@@ -170,7 +182,11 @@ def experiment_motions() -> list[Motion]:
             desired = np.tile(q0, (t.size, 1))
         else:
             traj = build(trajectory_spec(values), q0, model.joint_names, model)
-            desired = np.array([traj.sample(tk).position for tk in t])
+            # evaluated every ``stride`` s and interpolated (a circle's every sample is an IK solve);
+            # these motions are slower than 2 deg/s, the interpolation error is below 1e-7 rad
+            coarse = np.append(t[:: max(1, int(round(stride / period)))], t[-1])
+            knots = np.array([traj.sample(tk).position for tk in coarse])
+            desired = np.stack([np.interp(t, coarse, knots[:, j]) for j in range(q0.size)], axis=1)
         q, v, a = servo(desired, period)
         out.append(Motion(name, exp.robot, t, q, v, a))
     return out
@@ -300,3 +316,79 @@ def random_contact(geometry, motion: Motion, rng: np.random.Generator, force_ran
             continue
         force = u * rng.uniform(*force_range)
         return Contact(link, local, force, float(motion.t[k0])), k0
+
+
+# ------------------------------------------------------------------ the estimator on the twin
+#: the derivative filter of each arm (the svf's cutoff): 5 Hz on the PUMA's 1e-4 rad encoders; 2 Hz on
+#: the Titan's 1.5e-3 rad ones, whose quantization steps a faster filter turns into acceleration ripple
+CUTOFF = {"puma550": 5.0, "titan2": 2.0}
+TARE = 10  # samples at rest at the start of every run
+
+
+@dataclass
+class Rig:
+    """One arm's contact-sensing set-up on the twin: the true and the identified model, the filter,
+    the band fitted on :func:`calibration_motion` (seeded noise), the collision geometry."""
+
+    robot: str
+    true: ArmModel
+    ident: ArmModel
+    filter: object
+    band: object
+    geometry: object
+
+
+_RIGS: dict = {}
+
+
+def rig(robot: str) -> Rig:
+    """The :class:`Rig` of ``robot`` (built once per process: the band fit takes seconds)."""
+    if robot not in _RIGS:
+        from contact_sensing.calibrate import fit_band
+        from contact_sensing.geometry import ArmGeometry
+        from contact_sensing.residual import Band
+        from ft_estimator.differentiation import FilterConfig
+
+        true, ident = models(robot)
+        fc = FilterConfig(cutoff=CUTOFF[robot])
+        partial = Rig(robot, true, ident, fc, Band(NOISE, np.zeros(6)), ArmGeometry(ident))
+        cal = residual_run(partial, calibration_motion(robot), seed=1)[TARE:]
+        partial.band = fit_band(np.array([r.wrench for r in cal]), np.array([r.dynamic for r in cal]), NOISE)
+        _RIGS[robot] = partial
+    return _RIGS[robot]
+
+
+def residual_run(r: Rig, motion: Motion, seed: int, contacts=()) -> list:
+    """The per-sample residuals (``contact_sensing.residual.Residual``) of ``motion`` recorded with
+    ``contacts`` and seeded noise, as the node computes them."""
+    from contact_sensing.residual import ResidualModel
+
+    rec = record(r.true, motion, contacts, seed=seed)
+    model = ResidualModel(r.ident, r.band, r.filter, tare=TARE)
+    return [model.update(motion.t[k], rec.q_encoder[k], rec.measured[k]) for k in range(motion.t.size)]
+
+
+def contact_trial(r: Rig, motion: Motion, free: list, contact: Contact, k0: int, config=None,
+                  pre: int = 30, post: int = 24) -> dict:
+    """One contact from sample k0 on, added to the free-motion residuals ``free`` (exact: the residual
+    is linear in the measured wrench, :func:`with_contact`), the estimator run from ``pre`` samples
+    before to ``post`` after the onset. Returns the detection latency (samples from the onset to the
+    first detected sample; None if never, or if it fired before the onset: then ``false_alarm``), the
+    last state's isolation and peak force, and the truth (link, point and force at the last sample)."""
+    from contact_sensing.estimator import ContactConfig, ContactEstimator
+
+    est = ContactEstimator(None, r.geometry, config or ContactConfig(reaction="none"))
+    latency, false_alarm, state, p = None, False, None, None
+    for k in range(max(k0 - pre, TARE), min(k0 + post + 1, motion.t.size)):
+        res = free[k]
+        if k >= k0:
+            p = contact_point(r.true, motion.q[k], contact)
+            res = with_contact(res, np.concatenate([contact.force, np.cross(p, contact.force)]))
+        state = est.step(motion.q[k], res)
+        if state.detected and latency is None:
+            if k < k0:
+                false_alarm = True
+            else:
+                latency = k - k0
+    return {"latency": None if false_alarm else latency, "false_alarm": false_alarm, "state": state,
+            "link": contact.link, "point": p, "force": np.asarray(contact.force, float)}
