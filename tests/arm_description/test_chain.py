@@ -93,3 +93,14 @@ def test_the_chain_is_read_from_the_model_at_call_time():
     assert np.array_equal(after.g_sensor, before.g_sensor)
     assert after.bodies[-1].mass == pytest.approx(before.bodies[-1].mass + 0.7)
     assert np.allclose(np.linalg.norm(model.joint_axes, axis=1), 1.0)
+
+
+def test_body_placements_of_one_configuration_match_the_batch():
+    """ArmModel.body_placements (Pinocchio, one sample) against body_placements_batch (the chain)."""
+    rng = np.random.default_rng(2)
+    for robot in ("puma550", "titan2", "testarm"):
+        model = ArmModel.from_urdf(urdf_path(robot))
+        for q in rng.normal(size=(5, model.nq)):
+            R, p = model.body_placements(q)
+            Rb, pb, _ = model.body_placements_batch(q[None])
+            assert np.allclose(R, Rb[0], atol=1e-12) and np.allclose(p, pb[0], atol=1e-12)

@@ -192,6 +192,16 @@ class ArmModel:
             axes.append(sMj.rotation @ axis_local)
         return np.array(origins), np.array(axes)
 
+    def body_placements(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rotations (n, 3, 3) and origins (n, 3) of every moving body's frame (the frame of its joint,
+        as in ``joint_frames``) in the sensor frame, for one configuration (Pinocchio; N at once:
+        ``body_placements_batch``)."""
+        pin.forwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
+        pin.updateFramePlacements(self.model, self.data)
+        s_inv = self._sensor_inverse()
+        placements = [s_inv * self.data.oMi[jid] for jid in range(1, self.model.njoints)]
+        return np.array([X.rotation for X in placements]), np.array([X.translation for X in placements])
+
     def _joint_axis(self, jid: int) -> np.ndarray:
         """Unit axis of revolute joint ``jid`` in its own frame (the angular part of its motion subspace)."""
         jmodel = self.model.joints[jid]

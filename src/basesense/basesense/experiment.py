@@ -277,9 +277,16 @@ def run_experiment(name: str, robot: str | None, controllers: list[str] | None, 
 def _cli(args: argparse.Namespace) -> int:
     from experiments.catalog import CATALOG
 
+    from experiments import contact_experiment
+
     if args.list or not args.name:
         for name, exp in CATALOG.items():
             print(f"{name:24s} {exp.description}")
+        print(f"{contact_experiment.NAME:24s} {contact_experiment.DESCRIPTION} (offline twin)")
+        return 0
+    if args.name == contact_experiment.NAME:  # offline (no DDS graph): the contact-sensing twin
+        run_dir = contact_experiment.run(Path(args.out) if args.out else config_root() / "runs", seed=args.seed)
+        print(f"[experiment] results: {run_dir / 'results.json'}", file=sys.stderr)
         return 0
     previous = {s: signal.signal(s, lambda *_: STOP.set()) for s in (signal.SIGINT, signal.SIGTERM)}
     try:

@@ -60,6 +60,10 @@ def run_section(run: Path, relative_to: Path) -> str:
         for name, value in doc["comparisons"].items():
             theirs = thesis.get("comparisons", {}).get(name)
             lines.append(f"| {name} | {_fmt(value['value'])} {value['unit']} | {_fmt(theirs)} |")
+    for table in doc.get("tables", []):  # extra tables of an experiment (e.g. contact-detection's latencies)
+        lines += ["", f"{table['title']}:", "", "| " + " | ".join(table["header"]) + " |",
+                  "|" + "---|" * len(table["header"])]
+        lines += ["| " + " | ".join(_fmt(c) for c in row) + " |" for row in table["rows"]]
     for plot in doc["plots"]:
         lines += ["", f"![{plot}]({os.path.relpath(run / plot, relative_to)})"]
     return "\n".join(lines) + "\n"

@@ -189,17 +189,17 @@ class ArmGeometry:
 
     def place(self, q) -> list[tuple[Shape, np.ndarray, np.ndarray]]:
         """Every shape with its rotation (3, 3) and centre (3,) in the sensor frame at q."""
-        Rs, ps, _ = self.model.body_placements_batch(np.asarray(q, dtype=float)[None, :])
+        Rs, ps = self.body_frames(q)
         out = []
         for s in self.shapes:
-            Rb, pb = Rs[0, s.body - 1], ps[0, s.body - 1]
+            Rb, pb = Rs[s.body - 1], ps[s.body - 1]
             out.append((s, Rb @ s.rotation, pb + Rb @ s.origin))
         return out
 
     def body_frames(self, q) -> tuple[np.ndarray, np.ndarray]:
-        """Rotations (n, 3, 3) and origins (n, 3) of the moving bodies in the sensor frame at q."""
-        Rs, ps, _ = self.model.body_placements_batch(np.asarray(q, dtype=float)[None, :])
-        return Rs[0], ps[0]
+        """Rotations (n, 3, 3) and origins (n, 3) of the moving bodies in the sensor frame at q
+        (``ArmModel.body_placements``)."""
+        return self.model.body_placements(q)
 
 
 # ------------------------------------------------------------------ queries in the shape's frame

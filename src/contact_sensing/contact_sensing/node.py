@@ -17,7 +17,8 @@ once per joined sample. Publishes (stamp = the sample's):
 - ``contact/wrist_wrench`` (geometry_msgs/WrenchStamped, frame ``tool_frame``, while a contact on the
   end effector is detected): the external wrench at the tool (a virtual wrist F/T sensor);
 - ``contact/residual`` (geometry_msgs/WrenchStamped, frame ``sensor_frame``, every sample);
-- ``diagnostics`` (1 Hz): samples, detections, stop calls, malformed/unpaired messages.
+- ``diagnostics`` (1 Hz): samples, detections, stop calls, malformed/unpaired messages, the time
+  spent per sample (estimate and publish; median and 99th percentile of the last 1000).
 
 Reaction: with ``stop_service`` set (e.g. ``/joint_controller/emergency_stop`` or
 ``/arm_sim/emergency_stop``, std_srvs/Trigger), the node calls it on the sample a stop is requested
@@ -31,6 +32,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+from collections import deque
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -81,6 +83,7 @@ class ContactEstimatorNode(Node):
         self.join = StampJoin((WRENCH, JOINT_STATES), int(round(values["stamp_tolerance"] * 1e9)))
         self.malformed = {JOINT_STATES: 0, WRENCH: 0}
         self.samples = self.detections = 0
+        self.compute_times: deque = deque(maxlen=1000)  # s per joined sample: estimate and publish
         self.stop_calls: list[str] = []
         self.stop_error = ""
         self._warned: dict[str, float] = {}
@@ -168,6 +171,11 @@ class ContactEstimatorNode(Node):
 
     # ------------------------------------------------------------ per sample
     def _estimate(self, sample) -> None:
+        start = time.perf_counter()
+        self._estimate_and_publish(sample)
+        self.compute_times.append(time.perf_counter() - start)
+
+    def _estimate_and_publish(self, sample) -> None:
         stamp = sample.stamp
         if self.origin is None:
             self.origin = stamp
@@ -280,7 +288,9 @@ class ContactEstimatorNode(Node):
                   "last_stop_call": self.stop_calls[-1] if self.stop_calls else "none",
                   "unpaired_joint_states": c.unpaired[JOINT_STATES], "unpaired_wrenches": c.unpaired[WRENCH],
                   "malformed_joint_states": self.malformed[JOINT_STATES], "malformed_wrenches": self.malformed[WRENCH],
-                  "tared": str(self.residual.tared)}
+                  "tared": str(self.residual.tared),
+                  "compute_median_ms": f"{np.median(self.compute_times) * 1e3:.4f}" if self.compute_times else "none",
+                  "compute_p99_ms": f"{np.percentile(self.compute_times, 99) * 1e3:.4f}" if self.compute_times else "none"}
         status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         msg = DiagnosticArray(status=[status])
         msg.header.stamp = self.get_clock().now().to_msg()

@@ -267,8 +267,8 @@ def record(true: ArmModel, motion: Motion, contacts=(), noise=NOISE, seed: int =
 def contact_point(model: ArmModel, q, contact: Contact) -> np.ndarray:
     """Where ``contact``'s point is in the sensor frame at q (3,)."""
     body = model.model.frames[model.model.getFrameId(contact.link)].parentJoint
-    Rs, ps, _ = model.body_placements_batch(np.asarray(q, float)[None, :])
-    return ps[0, body - 1] + Rs[0, body - 1] @ np.asarray(contact.point, float)
+    Rs, ps = model.body_placements(q)
+    return ps[body - 1] + Rs[body - 1] @ np.asarray(contact.point, float)
 
 
 def with_contact(residual, wrench):
