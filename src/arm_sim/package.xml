@@ -7,6 +7,7 @@
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
   <exec_depend>arm_description</exec_depend>
+  <exec_depend>contact_sensing</exec_depend>
   <exec_depend>basesense_ros</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

@@ -63,6 +63,8 @@ def base_params() -> list[Param]:
         Param("payload.mass", 0.0, "payload mass at the payload link (attach/detach by service)",
               0.0, 1000.0, unit="kg"),
         Param("payload.attached", False, "payload attached at start"),
+        Param("contacts_file", "", "YAML of external contacts on any link: scripted forces at points of links and "
+              "sphere obstacles (arm_sim.contacts); empty = none", read_only=True),
     ]
 
 
@@ -130,7 +132,20 @@ def sim_config(values: dict, model: ArmModel, urdf: str) -> SimConfig:
         valve=valve,
         surface=surface,
         payload_mass=values["payload.mass"] if values["payload.attached"] else 0.0,
+        contacts=_contacts(values.get("contacts_file", ""), model),
     )
+
+
+def _contacts(path: str, model: ArmModel):
+    """The ExternalContacts of ``contacts_file`` (None when empty or when it holds none)."""
+    if not path:
+        return None
+    from arm_sim.contacts import ExternalContacts, load_contacts
+
+    links = [model.model.frames[f].name for f in range(len(model.model.frames))
+             if model.model.frames[f].parentJoint > 0]
+    scripted, obstacles = load_contacts(path, links)
+    return ExternalContacts(model, scripted, obstacles) if scripted or obstacles else None
 
 
 def offline_config(params_file: str | None = None, node: str = "arm_sim", **overrides) -> tuple[SimConfig, ArmModel]:

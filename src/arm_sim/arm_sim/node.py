@@ -3,7 +3,11 @@
 Publishes ``joint_states`` (encoder positions, backward-difference velocities, actuator effort),
 ``base_wrench`` (the wrench the arm exerts on the sensor, frame ``base_ft_sensor``), ``/clock``,
 ``diagnostics`` and ground truth on ``sim/joint_states`` (true position, velocity, effort = torque
-transmitted to the links), ``sim/joint_accelerations``, ``sim/base_wrench``, ``sim/contact_force``.
+transmitted to the links), ``sim/joint_accelerations``, ``sim/base_wrench``, ``sim/contact_force``
+(the surface's force on the end effector) and, with a ``contacts_file``, ``sim/external_wrench``
+(WrenchStamped: the sum of the external contacts' wrenches about the sensor centre, sensor frame) and
+``sim/external_contacts`` (DiagnosticArray: one status per acting contact, name = link, message =
+its entry in the file, values point and force in the sensor frame), of the period's last physics step.
 Subscribes ``effort_command`` (std_msgs/Float64MultiArray in ``joint_order``, the ros2_control
 JointGroupEffortController convention), saturated at each joint's effort limit.
 
@@ -88,6 +92,8 @@ class ArmSimNode(Node):
         self.pub_true_acc = self.create_publisher(Float64MultiArray, "sim/joint_accelerations", qos)
         self.pub_true_wrench = self.create_publisher(WrenchStamped, "sim/base_wrench", qos)
         self.pub_contact = self.create_publisher(WrenchStamped, "sim/contact_force", qos)
+        self.pub_external = self.create_publisher(WrenchStamped, "sim/external_wrench", qos)
+        self.pub_external_contacts = self.create_publisher(DiagnosticArray, "sim/external_contacts", qos)
         self.pub_safety = self.create_publisher(DiagnosticStatus, "safety_state", QoSProfile(
             depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.sub_command = self.create_subscription(
@@ -332,6 +338,20 @@ class ArmSimNode(Node):
         if self.pub_contact.get_subscription_count():
             self.pub_contact.publish(m.wrench_stamped(np.concatenate([s.contact_force, np.zeros(3)]),
                                                       frame, stamp))
+        if self.sim.config.contacts is not None:  # only when a contacts_file scripts any
+            if self.pub_external.get_subscription_count():
+                total = np.zeros(6)
+                for c in s.external:
+                    total += np.concatenate([c.force, np.cross(c.point, c.force)])
+                self.pub_external.publish(m.wrench_stamped(total, frame, stamp))
+            if self.pub_external_contacts.get_subscription_count():
+                msg = DiagnosticArray(status=[DiagnosticStatus(
+                    name=c.link, message=c.source, hardware_id=self.params["robot"],
+                    values=[KeyValue(key="point", value=" ".join(f"{x:.9g}" for x in c.point)),
+                            KeyValue(key="force", value=" ".join(f"{x:.9g}" for x in c.force))])
+                    for c in s.external])
+                msg.header.stamp = stamp
+                self.pub_external_contacts.publish(msg)
 
     def _publish_diagnostics(self) -> None:
         status = DiagnosticStatus(name="arm_sim", hardware_id=self.params["robot"])

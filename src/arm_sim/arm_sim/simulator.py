@@ -41,6 +41,7 @@ class SimConfig:
     valve: ServoValve | None = None
     surface: Surface | None = None
     payload_mass: float = 0.0  # kg, attached at start if > 0
+    contacts: object = None  # arm_sim.contacts.ExternalContacts: scripted contacts and obstacles, or None
 
     def __post_init__(self):
         n = len(self.joint_names)
@@ -87,6 +88,7 @@ class Sample:
     transmitted: np.ndarray  # N·m, actuator - friction - rotor inertia·qdd, to the links
     true_wrench: np.ndarray
     contact_force: np.ndarray  # N, on the end effector, sensor frame
+    external: tuple = ()  # arm_sim.contacts.Applied acting in the period's last physics step
 
 
 def validate_command(command, n: int) -> np.ndarray:
@@ -122,6 +124,8 @@ class ArmSimulator:
         cfg.sensor.reset()
         if cfg.valve is not None:
             cfg.valve.reset()
+        if cfg.contacts is not None:
+            cfg.contacts.reset()
         self.step_count = 0
         self._queue = deque([np.zeros(self.n)] * cfg.command_delay)
         self._actuator = np.zeros(self.n)
@@ -160,16 +164,22 @@ class ArmSimulator:
         # an ideal sensor reads the last step's.
         filtered = sensor.bandwidth > 0
         last = cfg.substeps - 1
+        contacts = cfg.contacts
+        external = ()
         for k in range(cfg.substeps):
             actuator = held if valve is None else valve.step(held, dt)
-            step = world.advance(actuator, friction, contact, filtered or k == last)
+            if contacts is None:
+                step = world.advance(actuator, friction, contact, filtered or k == last)
+            else:  # contacts act from the state at the start of the physics step
+                external = tuple(contacts.at((self.step_count * cfg.substeps + k) * dt, world.state()[0], dt))
+                step = world.advance(actuator, friction, contact, filtered or k == last, external)
             sensor.filter(step[3], dt)
         self._actuator = actuator
         self.step_count += 1
         q1, v1, a, wrench, applied, friction_torque, force = step
         self._sample = self._make_sample(StepResult(q=q1, v=v1, a=a, base_wrench=wrench,
                                                     transmitted=applied + friction_torque,
-                                                    friction=friction_torque, contact_force=force))
+                                                    friction=friction_torque, contact_force=force), external)
         return self._sample
 
     def _friction(self, v: np.ndarray) -> np.ndarray:
@@ -178,7 +188,7 @@ class ArmSimulator:
             self._friction_models, self._magnitudes = models, [m.magnitude for m in models]
         return np.array([magnitude(s) for magnitude, s in zip(self._magnitudes, v.tolist())])
 
-    def _make_sample(self, result) -> Sample:
+    def _make_sample(self, result, external: tuple = ()) -> Sample:
         cfg = self.config
         qm, vm = self.encoder.read(result.q, cfg.control_period)
         return Sample(
@@ -194,4 +204,5 @@ class ArmSimulator:
             transmitted=result.transmitted,
             true_wrench=result.base_wrench,
             contact_force=result.contact_force,
+            external=external,
         )

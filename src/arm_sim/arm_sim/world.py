@@ -248,9 +248,20 @@ class ArmWorld:
         return StepResult(q=q1, v=v1, a=a, base_wrench=wrench, transmitted=applied + friction,
                           friction=friction, contact_force=force)
 
-    def advance(self, tau: np.ndarray, friction_fn, contact_force_fn=None, need_wrench: bool = True):
+    def link_index(self, name: str) -> int:
+        """PyBullet's index of URDF link ``name`` (cached)."""
+        cache = self.__dict__.setdefault("_link_cache", {})
+        if name not in cache:
+            cache[name] = self._link(name)
+        return cache[name]
+
+    def advance(self, tau: np.ndarray, friction_fn, contact_force_fn=None, need_wrench: bool = True,
+                external=None):
         """:meth:`step` without building its StepResult (the simulator's inner loop): the tuple
-        (q, v, a, base wrench or None, applied actuator torque, friction torque, contact force)."""
+        (q, v, a, base wrench or None, applied actuator torque, friction torque, contact force).
+
+        ``external``: contacts on any link (:class:`arm_sim.contacts.Applied`: link, point and force
+        in the sensor frame) applied during this step, their wrenches added to the base wrench."""
         q, v = self._state or self.state()
         friction_mag = np.asarray(friction_fn(v), dtype=float)
         correction = self._rotor_correction(q, v, tau, friction_mag)
@@ -266,6 +277,11 @@ class ArmWorld:
                 pb.applyExternalForce(self.body, self.tool_link, list(R @ force),
                                       list(R @ point + self._sensor_pos), pb.WORLD_FRAME,
                                       physicsClientId=client)
+        if external:
+            R = self._sensor_rot
+            for c in external:
+                pb.applyExternalForce(self.body, self.link_index(c.link), list(R @ c.force),
+                                      list(R @ c.point + self._sensor_pos), pb.WORLD_FRAME, physicsClientId=client)
         pb.setJointMotorControlArray(self.body, self.joint_index, pb.VELOCITY_CONTROL,
                                      targetVelocities=self._zeros, forces=friction_mag.tolist(),
                                      physicsClientId=client)
@@ -284,4 +300,7 @@ class ArmWorld:
             wrench = -self._twin_id(q, v, a)[:6]
             if contact_force_fn is not None:
                 wrench += np.concatenate([force, _cross(point, force)])
+            if external:
+                for c in external:
+                    wrench += np.concatenate([c.force, _cross(c.point, c.force)])
         return q1, v1, a, wrench, applied, friction, force

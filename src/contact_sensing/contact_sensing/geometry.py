@@ -264,6 +264,22 @@ def distance_to_point(shape: Shape, R: np.ndarray, c: np.ndarray, x: np.ndarray)
     return np.hypot(radial, axial)
 
 
+def closest_point(shape: Shape, R: np.ndarray, c: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """The point of ``shape`` (placed at R, c) nearest to x (x itself when inside)."""
+    o = R.T @ (np.asarray(x, dtype=float) - c)
+    if shape.kind == "box":
+        local = np.clip(o, -0.5 * shape.size, 0.5 * shape.size)
+    elif shape.kind == "sphere":
+        norm = np.linalg.norm(o)
+        local = o if norm <= shape.size[0] else o / norm * shape.size[0]
+    else:
+        r, half = shape.size[0], 0.5 * shape.size[1]
+        rho = np.hypot(o[0], o[1])
+        scale = min(1.0, r / rho) if rho > 0 else 1.0
+        local = np.array([o[0] * scale, o[1] * scale, np.clip(o[2], -half, half)])
+    return c + R @ local
+
+
 def surface_normal(shape: Shape, R: np.ndarray, c: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Outward unit normal (3,) of ``shape`` at (or nearest to) the surface point x (sensor frame)."""
     o = R.T @ (np.asarray(x) - c)

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from contact_sensing.geometry import ArmGeometry, distance_to_point, line_interval
+from contact_sensing.geometry import ArmGeometry, closest_point, distance_to_point, line_interval
 
 
 @dataclass(frozen=True)
@@ -157,23 +157,8 @@ def _nearest(placed, p0, u, max_miss: float) -> Candidate | None:
         return None
     dist, shape, R, c, x, s = best
     # the surface point nearest x: move x onto the shape along the local gradient of the distance
-    point = _project_onto(shape, R, c, x)
+    point = closest_point(shape, R, c, x)
     return Candidate(shape.link, point, s, dist)
-
-
-def _project_onto(shape, R, c, x) -> np.ndarray:
-    """The point of ``shape`` (placed at R, c) nearest to x outside it."""
-    o = R.T @ (x - c)
-    if shape.kind == "box":
-        local = np.clip(o, -0.5 * shape.size, 0.5 * shape.size)
-    elif shape.kind == "sphere":
-        local = o / (np.linalg.norm(o) or 1.0) * shape.size[0]
-    else:
-        r, half = shape.size[0], 0.5 * shape.size[1]
-        rho = np.hypot(o[0], o[1])
-        scale = min(1.0, r / rho) if rho > 0 else 1.0
-        local = np.array([o[0] * scale, o[1] * scale, np.clip(o[2], -half, half)])
-    return c + R @ local
 
 
 def wrist_wrench(model, q, wrench, tool_frame: str = "tool0") -> np.ndarray:

@@ -392,3 +392,47 @@ def contact_trial(r: Rig, motion: Motion, free: list, contact: Contact, k0: int,
                 latency = k - k0
     return {"latency": None if false_alarm else latency, "false_alarm": false_alarm, "state": state,
             "link": contact.link, "point": p, "force": np.asarray(contact.force, float)}
+
+
+def node_parameters(robot: str) -> dict:
+    """contact_estimator parameters of ``robot`` from its :class:`Rig`: the filter and the fitted band."""
+    r = rig(robot)
+    return {"robot": robot, "filter.cutoff": float(r.filter.cutoff), "tare_samples": TARE,
+            "sensor.noise_sigma": [float(x) for x in r.band.sensor],
+            "model.error": [round(float(x), 4) for x in r.band.model], "model.relative": round(float(r.band.relative), 4)}
+
+
+def write_config(root: Path) -> list[Path]:
+    """config/contact_estimator.yaml (PUMA) and config/contact_estimator_titan2.yaml from
+    :func:`node_parameters` (``python -m experiments.contact_twin --write-config``)."""
+    import yaml
+
+    out = []
+    for robot, name in (("puma550", "contact_estimator.yaml"), ("titan2", "contact_estimator_titan2.yaml")):
+        nested: dict = {}
+        for key, value in node_parameters(robot).items():  # dotted names as the nested YAML of ROS params files
+            *parents, leaf = key.split(".")
+            node = nested
+            for part in parents:
+                node = node.setdefault(part, {})
+            node[leaf] = value
+        doc = {"contact_estimator": {"ros__parameters": nested}}
+        header = (f"# contact_estimator for {robot}: the residual band fitted by experiments.contact_twin on its\n"
+                  "# free-motion calibration run (the twin's sensor noise 0.5 N / 0.05 N·m, the twin's encoders and\n"
+                  "# perturbed 'identified' parameters). Written by `python -m experiments.contact_twin --write-config`;\n"
+                  "# on a real arm fit the band again on a free-motion recording with its own identified parameters.\n")
+        path = root / "config" / name
+        path.write_text(header + yaml.safe_dump(doc, sort_keys=False))
+        out.append(path)
+    return out
+
+
+if __name__ == "__main__":
+    import sys
+
+    from experiments.paths import config_root
+
+    if sys.argv[1:] != ["--write-config"]:
+        sys.exit("usage: python -m experiments.contact_twin --write-config")
+    for p in write_config(config_root()):
+        print(f"wrote {p}")
