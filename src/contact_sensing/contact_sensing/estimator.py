@@ -3,11 +3,12 @@
 ``ContactEstimator.update(t, q, wrench)`` runs the residual (:mod:`contact_sensing.residual`) and
 its test (:mod:`contact_sensing.detection`) on every sample. While a contact is detected, the
 residual minus the baseline (the mean residual just before the onset: what the model error was
-there) is averaged over the first ``window`` samples of the contact, and the average is isolated on
-the collision geometry and identified (:mod:`contact_sensing.isolation`) at the configuration of the
-middle of the averaged samples (where the mean wrench's point was on a moving arm); the first
-estimate comes with the detection, later ones have less noise; the point found moves with its link
-from then on.
+there) is averaged over the last ``window`` samples of the contact (fewer at its start), and the
+average is isolated on the collision geometry and identified (:mod:`contact_sensing.isolation`) on
+every sample, at the configuration of the middle of the averaged samples (where the mean wrench's
+point was on a moving arm), then carried by its link to the current configuration: the first
+estimate comes with the detection, later ones have less noise and follow a force that changes (the
+arm's response to the push, which the lagging derivative filter first misses, dies out of the window).
 
 Reaction (in the spirit of ISO/TS 15066's body-region limits): ``reaction`` ``stop`` asks for a
 stop on every detection; ``limit`` only when the identified force exceeds the limit of the link it
@@ -105,8 +106,7 @@ class ContactEstimator:
         self.detector.reset()
         self._history: deque = deque(maxlen=max(self.config.baseline, 1))
         self._isolation: Isolation | None = None
-        self._contact_sum = np.zeros(6)
-        self._contact_n = 0
+        self._window: deque = deque(maxlen=self.config.window)
         self._baseline = np.zeros(6)
         self.peak_force = 0.0
         self.stop_requested = False
@@ -134,20 +134,17 @@ class ContactEstimator:
         exceeded = stop = False
         if det.onset:
             self._baseline = np.mean(self._history, axis=0) if self._history else np.zeros(6)
-            self._contact_sum[:] = 0.0
-            self._contact_n = 0
-            self._window_q = []
+            self._window = deque(maxlen=self.config.window)
             self.peak_force = 0.0
         if det.detected:
-            if self._contact_n < self.config.window:
-                self._contact_sum += res.wrench - self._baseline
-                self._contact_n += 1
-                self._window_q.append(np.asarray(q, dtype=float))
-                q_mid = self._window_q[len(self._window_q) // 2]  # where the mean wrench's point was
-                self._isolation = isolate(self.geometry, q_mid, self._contact_sum / self._contact_n,
-                                          self.config.max_miss)
-                self._q_iso = q_mid
             current = res.wrench - self._baseline
+            if self._window.maxlen != self.config.window:
+                self._window = deque(self._window, maxlen=self.config.window)
+            self._window.append((current, np.asarray(q, dtype=float)))
+            q_mid = self._window[len(self._window) // 2][1]  # where the mean wrench's point was
+            mean = np.mean([w for w, _ in self._window], axis=0)
+            self._isolation = isolate(self.geometry, q_mid, mean, self.config.max_miss)
+            self._q_iso = q_mid
             iso = moved(self._isolation, self.geometry, self._q_iso, q) if self._isolation.candidates \
                 else self._isolation
             self.peak_force = max(self.peak_force, float(np.linalg.norm(current[:3])))
