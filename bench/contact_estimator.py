@@ -72,7 +72,8 @@ def node_at_1khz(robot: str, seconds: float, domain: int) -> None:
     from ament_index_python.packages import get_package_prefix
     exe = Path(get_package_prefix("contact_sensing")) / "lib" / "contact_sensing" / "contact_estimator"
     log = open("/tmp/bench_contact_estimator.log", "w")
-    proc = subprocess.Popen([str(exe), "--ros-args", "-p", f"robot:={robot}", "-p", "reaction:=none"],
+    proc = subprocess.Popen([str(exe), "--ros-args", "-p", f"robot:={robot}", "-p", "reaction:=none",
+                             "-p", "stamp_tolerance:=0.0004", "--params-file", str(ROOT / "config" / "contact_estimator.yaml")],
                             env=env, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=domain)

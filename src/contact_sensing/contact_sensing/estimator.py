@@ -40,7 +40,7 @@ class ContactConfig:
     max_miss: float = 0.05  # m: a line missing every shape by more is "no link"
     reaction: str = "stop"
     limits: dict = field(default_factory=dict)  # link -> force limit, N
-    default_limit: float = 140.0  # N, ISO/TS 15066 Annex A's transient limit for the hand/chest class
+    default_limit: float = 140.0  # N, ISO/TS 15066 Table A.2: quasi-static limit of the chest and the hands
 
     def validate(self) -> None:
         """ValueError with the reason if a setting is out of range."""
