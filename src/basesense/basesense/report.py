@@ -107,6 +107,10 @@ def run_section(run: Path, relative_to: Path) -> str:
         for name, value in doc["comparisons"].items():
             theirs = thesis.get("comparisons", {}).get(name)
             lines.append(f"| {name} | {_fmt(value['value'])} {value['unit']} | {_fmt(theirs)} |")
+    for table in doc.get("tables", []):  # extra tables of an experiment (e.g. contact-detection's latencies)
+        lines += ["", f"{table['title']}:", "", "| " + " | ".join(table["header"]) + " |",
+                  "|" + "---|" * len(table["header"])]
+        lines += ["| " + " | ".join(_fmt(c) for c in row) + " |" for row in table["rows"]]
     for other in unfinished_runs(run.parent, run):
         lines += ["", f"A newer run `{other.name}` has no results ({run_status(other)}); not reported."]
     for plot in doc["plots"]:
