@@ -317,7 +317,8 @@ def _describe(params: NodeParameters, args) -> int:
 def _dump(params: NodeParameters, args) -> int:
     text = params_file_text(params.node, params.dump())
     if args.output:
-        Path(args.output).write_text(text)
+        from basesense_io.outputs import write_text  # temp file + rename: never half a file
+        write_text(args.output, text)
         print(f"wrote the parameters of {params.node} to {args.output}", file=sys.stderr)
     else:
         sys.stdout.write(text)

@@ -124,7 +124,8 @@ def report(runs: list[Path], out: Path | None) -> str:
     base = out.parent if out else Path.cwd()
     text = "# basesense experiment report\n\n" + "\n".join(run_section(r, base) for r in runs)
     if out:
-        out.write_text(text)
+        from basesense_io.outputs import write_text  # temp file + rename: never half a report
+        write_text(out, text)
     return text
 
 
