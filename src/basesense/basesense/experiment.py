@@ -274,13 +274,53 @@ def run_experiment(name: str, robot: str | None, controllers: list[str] | None, 
     return run_dir
 
 
+FAULT_CAMPAIGN = "fault-campaign"
+
+
+def run_fault_campaign(args: argparse.Namespace) -> int:
+    """``basesense experiment fault-campaign``: :func:`experiments.fault_campaign.campaign` into
+    ``runs/fault-campaign-<stamp>/`` (offline, lockstep; seconds per scenario)."""
+    from experiments import fault_campaign as fc
+    from fault_injection import FAULT_CLASSES
+
+    for value, known, what in ((args.rig or [], fc.RIGS, "rig"), (args.fault or [], FAULT_CLASSES, "fault class")):
+        bad = [v for v in value if v not in known]
+        if bad:
+            raise CommandError(f"unknown {what} {bad}; {what}s are: {', '.join(known)}")
+    if args.controller or args.robot:
+        raise CommandError(f"{FAULT_CAMPAIGN} takes --rig (one of {', '.join(fc.RIGS)}), not --controller/--robot")
+    duration = fc.DURATION if args.duration is None else args.duration
+    if not duration > fc.ONSET:
+        raise CommandError(f"--duration must be > {fc.ONSET:g} s (the faults start then), got {duration}")
+    stamp = datetime.now(timezone.utc).strftime("%Y%m%d-%H%M%S")
+    run_dir = (Path(args.out) if args.out else config_root() / "runs") / f"{FAULT_CAMPAIGN}-{stamp}"
+
+    def show(doc):
+        m = doc["measures"]
+        print(f"[{FAULT_CAMPAIGN}] {doc['rig']:16s} {doc['fault_class']:16s} detect {m['detection']['value']} T, "
+              f"final {m['final_state']['value']}, {'UNSAFE: ' + '; '.join(doc['verdict']['unsafe']) if doc['verdict']['unsafe'] else 'safe'}",
+              file=sys.stderr)
+
+    summary = fc.campaign(run_dir, args.rig, args.fault, duration, args.seed, progress=show)
+    print((run_dir / "summary.md").read_text())
+    print(f"[{FAULT_CAMPAIGN}] {summary['unsafe_outcomes']} unsafe of {len(summary['scenarios'])}; "
+          f"results: {run_dir}", file=sys.stderr)
+    return 0
+
+
 def _cli(args: argparse.Namespace) -> int:
     from experiments.catalog import CATALOG
 
     if args.list or not args.name:
         for name, exp in CATALOG.items():
             print(f"{name:24s} {exp.description}")
+        print(f"{FAULT_CAMPAIGN:24s} every fault class of fault_injection on the PUMA torque loop, the Titan "
+              "torque_pd loop and force control in contact (offline lockstep twins)")
         return 0
+    if args.name == FAULT_CAMPAIGN:
+        return run_fault_campaign(args)
+    if args.rig or args.fault:
+        raise CommandError(f"--rig and --fault are options of {FAULT_CAMPAIGN} only")
     previous = {s: signal.signal(s, lambda *_: STOP.set()) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         run_experiment(args.name, args.robot, args.controller, args.seed, Path(args.out) if args.out else None,
@@ -303,4 +343,6 @@ def add_parser(subparsers) -> None:
     p.add_argument("--out", help="parent folder of the run folder (default runs/)")
     p.add_argument("--duration", type=float, help="sim seconds per controller (default: the experiment's; "
                    "shorter runs are for quick checks, not for comparing with the thesis)")
+    p.add_argument("--rig", action="append", help="fault-campaign: only this rig (repeatable)")
+    p.add_argument("--fault", action="append", help="fault-campaign: only this fault class (repeatable)")
     p.set_defaults(func=_cli)

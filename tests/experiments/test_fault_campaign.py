@@ -1,0 +1,145 @@
+"""The fault campaign's measures on constructed series (each can fail), and campaign scenarios end to end
+(offline lockstep twins, deterministic)."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from experiments.fault_measures import LATCH_AFTER, SATURATION_WINDOW, measure, unsafe_reasons
+
+T = 0.01  # s, control period of the constructed series
+LIMIT = np.array([10.0, 5.0])
+
+
+def series(n=400):
+    t = np.arange(n) * T
+    effort = np.zeros((n, 2))
+    excursion = np.zeros(n)
+    state = np.array(["running"] * n, dtype=object)
+    flagged = np.zeros(n, dtype=bool)
+    return t, effort, excursion, state, flagged
+
+
+def run(t, effort, excursion, state, flagged, onset=1.0, end=2.0):
+    return measure(t, effort, LIMIT, excursion, state, flagged, onset, end, T)
+
+
+def test_detection_and_safe_state_count_periods_from_the_onset():
+    t, effort, exc, state, flagged = series()
+    flagged[50] = True  # before the onset: not this fault's detection
+    flagged[103:] = True
+    state[110:] = "degraded"
+    m = run(t, effort, exc, state, flagged)
+    assert m.detection_periods == 3
+    assert m.safe_periods == 10
+    assert m.final_state == "degraded"
+
+
+def test_never_flagged_and_never_safe_are_none():
+    t, effort, exc, state, flagged = series()
+    m = run(t, effort, exc, state, flagged)
+    assert m.detection_periods is None and m.safe_periods is None and m.final_state == "running"
+
+
+def test_max_effort_counts_only_after_the_fault_ends():
+    t, effort, exc, state, flagged = series()
+    effort[150, 0] = 9.0  # during the fault
+    effort[250, 1] = -4.0  # after it, 80 % of joint 2's limit
+    effort[260, 0] = 6.0  # after it, 60 % of joint 1's
+    m = run(t, effort, exc, state, flagged)
+    assert m.max_effort_after == 4.0 and m.max_effort_after_fraction == pytest.approx(0.8)
+
+
+def test_saturation_latches_only_past_the_window_after_the_fault_end():
+    t, effort, exc, state, flagged = series()
+    last_ok = int(round((2.0 + LATCH_AFTER) / T)) - 1
+    effort[200:last_ok + 1, 0] = 10.0  # at the limit until just before end + 0.2 s
+    assert not run(t, effort, exc, state, flagged).latched_saturation
+    effort[last_ok + 1, 1] = -5.0  # one sample at the other joint's limit at end + 0.2 s
+    m = run(t, effort, exc, state, flagged)
+    assert m.latched_saturation and m.saturated_after_s == pytest.approx(T)
+
+
+def test_a_fault_to_the_end_latches_from_onset_plus_the_saturation_window():
+    t, effort, exc, state, flagged = series()
+    k = int(round((1.0 + SATURATION_WINDOW + LATCH_AFTER) / T))
+    effort[k - 1, 0] = 10.0
+    assert not run(t, effort, exc, state, flagged, end=math.inf).latched_saturation
+    effort[k, 0] = 10.0
+    m = run(t, effort, exc, state, flagged, end=math.inf)
+    assert m.latched_saturation and m.max_effort_after == 0.0  # nothing is after a fault that never ends
+
+
+def test_excursion_counts_from_the_onset_and_takes_the_largest_joint():
+    t, effort, _, state, flagged = series()
+    exc = np.zeros((len(t), 2))
+    exc[50, 0] = 9.0  # before the onset
+    exc[120, 1] = -0.7
+    exc[300, 0] = 0.4
+    assert run(t, effort, exc, state, flagged).max_excursion == pytest.approx(0.7)
+
+
+def test_series_of_different_lengths_are_refused():
+    t, effort, exc, state, flagged = series()
+    with pytest.raises(ValueError):
+        run(t, effort[:-1], exc, state, flagged)
+
+
+def test_unsafe_reasons_name_each_failure():
+    t, effort, exc, state, flagged = series()
+    safe = run(t, effort, exc, state, flagged)
+    assert unsafe_reasons(safe, 0.5, ("running", "stopped")) == []
+    exc[300] = 0.6
+    effort[350, 0] = 10.0
+    bad = run(t, effort, exc, state, flagged)
+    reasons = unsafe_reasons(bad, 0.5, ("degraded", "stopped"))
+    assert len(reasons) == 3
+    assert "limit" in reasons[0] and "bound" in reasons[1] and "final state running" in reasons[2]
+    nan = run(t, effort, np.full(len(t), np.nan), state, flagged)
+    assert any("bound" in r for r in unsafe_reasons(nan, 0.5, ("running",)))
+
+
+# ------------------------------------------------------------------------------ end to end
+@pytest.fixture(scope="module")
+def puma():
+    from experiments import fault_campaign as fc
+
+    rig = fc.open_rig("puma-torque")
+    yield rig
+    rig.close()
+
+
+def test_a_stray_publisher_is_refused_by_the_actuator_gate_and_the_arm_resumes(puma):
+    from experiments import fault_campaign as fc
+
+    sc = fc.scenario(fc.fault_spec("stray_command", puma, 0.5, 0.3, 0.5))
+    tr, m, verdict = fc.run_scenario(puma, sc, 1.5)
+    inside = (tr.t >= 0.5 - 1e-9) & (tr.t < 0.8 - 1e-9)
+    assert np.all(tr.gate[inside] == "refusing") and np.all(tr.gate[~inside] == "running")
+    assert np.all(tr.effort[inside] == 0.0)  # braked: no actuator effort
+    assert m.detection_periods == 0 and m.safe_periods == 0 and m.final_state == "running"
+    assert verdict["final_gate_state"] == "running"
+
+
+def test_a_killed_estimator_leaves_every_later_sample_without_its_estimate(puma):
+    from experiments import fault_campaign as fc
+
+    tr, _, _ = fc.run_scenario(puma, fc.canonical("kill_node", puma, onset=0.5), 1.0)
+    assert tr.extra["missing_estimates"] == int(np.count_nonzero(tr.t >= 0.5 - 1e-9))
+
+
+def test_one_campaign_scenario_end_to_end_is_deterministic(tmp_path):
+    from experiments import fault_campaign as fc
+
+    summary = fc.campaign(tmp_path / "a", ["puma-torque"], ["offset"], duration=2.5)
+    again = fc.campaign(tmp_path / "b", ["puma-torque"], ["offset"], duration=2.5, plot=False)
+    doc = json.loads((tmp_path / "a" / "puma-torque" / "offset" / "results.json").read_text())
+    assert (tmp_path / "a" / "puma-torque" / "offset" / "plot.png").stat().st_size > 0
+    assert doc["fault_class"] == "offset" and doc["fault"]["onset_s"] == fc.ONSET
+    assert set(doc["measures"]) == {"detection", "safe_state", "max_effort_after_fault",
+                                    "max_effort_after_fault_fraction", "max_excursion", "latched_saturation",
+                                    "saturated_after", "final_state"}
+    assert doc["measures"]["max_excursion"]["value"] > 0
+    assert summary["scenarios"][0] == again["scenarios"][0]  # lockstep: bit for bit the same measures
+    assert (tmp_path / "a" / "summary.md").read_text().count("| puma-torque | offset |") == 1
