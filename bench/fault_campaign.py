@@ -69,6 +69,8 @@ def main(argv=None) -> int:
     p.add_argument("--rigs", default=",".join(fc.RIGS))
     p.add_argument("--duration", type=float, default=2.0, help="s of each run after the loop's start (default 2)")
     p.add_argument("--json", help="write every scenario and the tables here")
+    p.add_argument("--unsupervised", action="store_true", help="joint_controller's safety supervisor off "
+                   "(the loops as they were before it)")
     args = p.parse_args(argv)
     rigs = [r for r in args.rigs.split(",") if r]
     unknown = [r for r in rigs if r not in fc.RIGS]
@@ -77,8 +79,8 @@ def main(argv=None) -> int:
         return 2
     begun = time.monotonic()
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; {args.faults} faults per rig, "
-          f"seed {args.seed}, {args.duration:g} s runs", flush=True)
-    doc = {"seed": args.seed, "faults_per_rig": args.faults, "duration_s": args.duration, "rigs": {}}
+          f"seed {args.seed}, {args.duration:g} s runs, supervisor {'off' if args.unsupervised else 'on'}", flush=True)
+    doc = {"supervised": not args.unsupervised, "seed": args.seed, "faults_per_rig": args.faults, "duration_s": args.duration, "rigs": {}}
     for index, name in enumerate(rigs):
         rng = np.random.default_rng([args.seed, index])
         rig = fc.open_rig(name)
@@ -88,7 +90,7 @@ def main(argv=None) -> int:
             for i in range(args.force_faults if name == "force-contact" else args.faults):
                 kind, onset, duration, size = draw(rng, FAULT_CLASSES)
                 sc = fc.scenario(fc.fault_spec(kind, rig, onset, duration, size), seed=i, source=f"{name}/{i}")
-                _, m, verdict = fc.run_scenario(rig, sc, args.duration)
+                _, m, verdict = fc.run_scenario(rig, sc, args.duration, not args.unsupervised)
                 runs.append({"class": kind, "onset_s": onset, "duration_s": duration if math.isfinite(duration)
                              else None, "size": size, **m.as_dict(), "unsafe": verdict["unsafe"]})
         finally:

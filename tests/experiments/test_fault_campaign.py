@@ -122,11 +122,18 @@ def test_a_stray_publisher_is_refused_by_the_actuator_gate_and_the_arm_resumes(p
     assert verdict["final_gate_state"] == "running"
 
 
-def test_a_killed_estimator_leaves_every_later_sample_without_its_estimate(puma):
+def test_a_killed_estimator_is_caught_by_the_supervisor_and_missed_without_it(puma):
     from experiments import fault_campaign as fc
 
-    tr, _, _ = fc.run_scenario(puma, fc.canonical("kill_node", puma, onset=0.5), 1.0)
+    sc = fc.canonical("kill_node", puma, onset=0.5)
+    tr, m, verdict = fc.run_scenario(puma, sc, 1.0)
     assert tr.extra["missing_estimates"] == int(np.count_nonzero(tr.t >= 0.5 - 1e-9))
+    # supervisor.estimate_periods = 2: the second sample without an estimate degrades the loop
+    assert m.detection_periods == 1 and m.safe_periods == 1 and m.final_state == "degraded"
+    assert not verdict["unsafe"] and "estimate missing" in verdict["stop_reason"]
+    _, bare, bare_verdict = fc.run_scenario(puma, sc, 1.0, supervised=False)
+    assert bare.detection_periods is None and bare.final_state == "running"
+    assert bare_verdict["unsafe"] == ["final state running, expected degraded or stopped"]
 
 
 def test_one_campaign_scenario_end_to_end_is_deterministic(tmp_path):

@@ -301,7 +301,8 @@ def run_fault_campaign(args: argparse.Namespace) -> int:
               f"final {m['final_state']['value']}, {'UNSAFE: ' + '; '.join(doc['verdict']['unsafe']) if doc['verdict']['unsafe'] else 'safe'}",
               file=sys.stderr)
 
-    summary = fc.campaign(run_dir, args.rig, args.fault, duration, args.seed, progress=show)
+    summary = fc.campaign(run_dir, args.rig, args.fault, duration, args.seed, progress=show,
+                          supervised=not args.unsupervised)
     print((run_dir / "summary.md").read_text())
     print(f"[{FAULT_CAMPAIGN}] {summary['unsafe_outcomes']} unsafe of {len(summary['scenarios'])}; "
           f"results: {run_dir}", file=sys.stderr)
@@ -319,8 +320,8 @@ def _cli(args: argparse.Namespace) -> int:
         return 0
     if args.name == FAULT_CAMPAIGN:
         return run_fault_campaign(args)
-    if args.rig or args.fault:
-        raise CommandError(f"--rig and --fault are options of {FAULT_CAMPAIGN} only")
+    if args.rig or args.fault or args.unsupervised:
+        raise CommandError(f"--rig, --fault and --unsupervised are options of {FAULT_CAMPAIGN} only")
     previous = {s: signal.signal(s, lambda *_: STOP.set()) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         run_experiment(args.name, args.robot, args.controller, args.seed, Path(args.out) if args.out else None,
@@ -345,4 +346,6 @@ def add_parser(subparsers) -> None:
                    "shorter runs are for quick checks, not for comparing with the thesis)")
     p.add_argument("--rig", action="append", help="fault-campaign: only this rig (repeatable)")
     p.add_argument("--fault", action="append", help="fault-campaign: only this fault class (repeatable)")
+    p.add_argument("--unsupervised", action="store_true", help="fault-campaign: joint_controller's safety "
+                   "supervisor off (the loops as they were before it, for comparison)")
     p.set_defaults(func=_cli)

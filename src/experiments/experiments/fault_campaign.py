@@ -10,7 +10,12 @@ scenario of value faults computes what the lockstep DDS run with the injector co
 The fault campaign (``basesense experiment fault-campaign``): every fault class of
 :mod:`fault_injection` on three loops, offline in lockstep (the twins of the DDS graphs, bit for bit
 the same computation where the DDS contract is modelled exactly, see :class:`GatedSim` and
-:class:`PositionLoop`), with the measures of :mod:`experiments.fault_measures`.
+:class:`experiments.twin.PositionStep`), with the measures of :mod:`experiments.fault_measures`. Each
+loop runs with its supervisor as the nodes configure it (joint_controller: the safety supervisor of
+:mod:`joint_controllers.supervisor`, ``supervisor.*`` of the plan; force_controller: its contact
+supervisor :mod:`force_control.safety`, force-step's limits) or, ``supervised=False``, with
+joint_controller's ``supervisor.enabled`` off: the loop as it was before the supervisor (the
+"before" table).
 
 Rigs (:data:`RIGS`):
 
@@ -102,11 +107,12 @@ class Rig:
 RIGS = {r.name: r for r in [
     Rig("puma-torque", "puma550", "PUMA 550 joint 1, base-sensor torque loop in fine motion (puma-fine-triangle)",
         "puma-fine-triangle", "torque", "joint_1", 0.5, "deg",
-        "0.5 deg of joint 1 is 5 mm at the tool at full reach, five times the 0.10 deg fine-motion amplitude; "
-        "beyond it the fine-motion task is lost and the arm may hit a fixture placed for it"),
+        "0.5 deg of joint 1 is 5 mm at the tool at full reach: the task's 0.2 deg span (an arm stopped anywhere "
+        "on the path stays within it) plus 0.3 deg; beyond it the fine-motion task is lost"),
     Rig("titan-torque_pd", "titan2", "Titan II joint 3, PD + base-sensor torque loop (titan-triangle-1.5)",
-        "titan-triangle-1.5", "torque_pd", "joint_3", 3.0, "deg",
-        "3 deg of joint 3 is about 50 mm at the tool of the 1.9 m arm, twice the 1.5 deg amplitude of the task"),
+        "titan-triangle-1.5", "torque_pd", "joint_3", 4.0, "deg",
+        "the task's 3 deg span (+-1.5 deg: an arm stopped anywhere on the path stays within it) plus 1 deg, "
+        "about 30 mm at the tool"),
     Rig("force-contact", "puma550", "PUMA 550 joint 1 pressing the eq 3.1 surface, explicit force law (force-step)",
         "force-step", "explicit", "joint_1", 0.02, "rad",
         "0.02 rad of joint 1 is 3 mm at the tool 0.156 m from the axis: the force bench's runaway bound "
@@ -202,10 +208,15 @@ class GatedSim:
         return self.faulty.advance(effort)
 
 
+def _missing_step(step: Step, time: float) -> bool:
+    """Whether the injector's ``step`` of the sample at ``time`` left the estimator without a usable wrench
+    (module docstring)."""
+    return step.dropped or step.stamp != to_ns(time) or not bool(np.all(np.isfinite(step.wrench)))
+
+
 def _missing(faulty: FaultySim, sample) -> bool:
-    """Whether the estimator has no usable wrench for ``sample`` (module section docstring)."""
-    step = faulty.steps[-1]
-    return step.dropped or step.stamp != to_ns(sample.time) or not np.all(np.isfinite(step.wrench))
+    """Whether the estimator has no usable wrench for ``sample``, the simulator's newest one."""
+    return _missing_step(faulty.steps[-1], sample.time)
 
 
 # ---------------------------------------------------------------------------- the loops
@@ -226,45 +237,6 @@ class Trace:
     joint_command: np.ndarray
     reason: str = ""
     extra: dict = field(default_factory=dict)
-
-
-class PositionLoop:
-    """The joint_controller node fed by ft_estimator, sample by sample, behind the injector (module section
-    docstring): :class:`experiments.twin.PositionStep`'s computation with the estimate missing on the samples
-    the fault made unusable (the torque loop's integral held for them, as the node answers after its
-    ``estimate_timeout``)."""
-
-    def __init__(self, gated: GatedSim, model, controller, trajectory, steps: int, estimator, gravity_ff: bool):
-        self.gated, self.model, self.controller, self.trajectory = gated, model, controller, trajectory
-        self.estimator, self.gravity_ff = estimator, gravity_ff
-        n = len(controller.joints)
-        self.t = np.zeros(steps)
-        self.error = np.zeros((steps, n))
-        self.command = np.zeros((steps, n))
-        self.state = np.full(steps, RUNNING, dtype=object)
-        self.flagged = np.zeros(steps, dtype=bool)
-        self.missing = np.zeros(steps, dtype=bool)
-        self.origin: int | None = None
-        self.zeros = np.zeros(n)
-
-    def __call__(self, k: int, sample):
-        stamp = to_ns(sample.time)
-        if self.origin is None:
-            self.origin = stamp
-        t = (stamp - self.origin) * 1e-9
-        sp = self.trajectory.sample(t)
-        missing = _missing(self.gated.faulty, sample)
-        est = None
-        if self.estimator is not None and not missing:
-            est = self.estimator.output(self.estimator.update(t, sample.position, sample.wrench))
-        ff = self.model.gravity_torque(sample.position) if self.gravity_ff else self.zeros
-        outs = self.controller.update(sample.position, sample.velocity, sp.position, sp.velocity, tau_est=est,
-                                      tau_ff=ff, tau_ref=sp.torque, hold_integral=missing)
-        command = np.array([o.command for o in outs])
-        self.t[k], self.missing[k] = t, missing
-        self.error[k] = sp.position - sample.true_position
-        self.command[k] = command
-        return command if np.all(np.isfinite(command)) else None
 
 
 class _PositionRig:
@@ -295,9 +267,12 @@ class _PositionRig:
     def close(self) -> None:
         self.sim.close()
 
-    def run(self, scenario: Scenario, duration: float) -> Trace:
-        from experiments.twin import closed_loop, tare_estimator
-        from joint_controllers.config import joint_configs, trajectory_spec
+    def run(self, scenario: Scenario, duration: float, supervised: bool = True) -> Trace:
+        """``duration`` s of the loop under ``scenario``: the joint_controller node's computation
+        (:class:`experiments.twin.PositionStep`), with its safety supervisor as the plan configures it
+        (``supervised=False``: ``supervisor.enabled`` off, the loop as it was before the supervisor)."""
+        from experiments.twin import PositionStep, closed_loop, tare_estimator
+        from joint_controllers.config import joint_configs, supervisor, trajectory_spec
         from joint_controllers.laws import ArmController
         from joint_controllers.trajectories import build
 
@@ -305,17 +280,24 @@ class _PositionRig:
         sample = gated.reset(self.q0)
         traj = build(trajectory_spec(self.values), sample.position, self.model.joint_names, self.model)
         controller = ArmController(joint_configs(self.values, self.model))
+        sup = supervisor({**self.values, "supervisor.enabled": bool(supervised and
+                                                                     self.values["supervisor.enabled"])}, self.model)
         estimator = tare_estimator(self.model) if any(controller.needs_estimate) else None
         steps = int(round(duration / self.period))
-        loop = PositionLoop(gated, self.model, controller, traj, steps, estimator,
-                            bool(self.values["gravity_feedforward"]))
-        _, n = closed_loop(gated, sample, loop, steps)
+        step = PositionStep(self.model, controller, traj, steps, estimator, bool(self.values["gravity_feedforward"]),
+                            supervisor=sup, relayed=lambda k, s: not _missing(gated.faulty, s))
+        _, n = closed_loop(gated, sample, step, steps)
+        rec = step.record(n)
         gate = np.array(gated.states[:n], dtype=object)
         safe_gate = gate != "running"
-        state = np.where(safe_gate, STOPPED, loop.state[:n])
-        return Trace(loop.t[:n], np.array(gated.applied[:n]), self.limit, np.degrees(loop.error[:n]), state,
-                     loop.flagged[:n] | safe_gate, gate, np.degrees(loop.error[:n, self.joint]),
-                     loop.command[:n, self.joint], extra={"missing_estimates": int(loop.missing[:n].sum())})
+        state = np.where(safe_gate, STOPPED, rec.state).astype(object)
+        error = np.degrees(rec.qd - rec.q_true)
+        missing = sum(1 for k in range(n) if _missing_step(gated.faulty.steps[k], rec.t[k]))
+        return Trace(rec.t - rec.t[0], np.array(gated.applied[:n]), self.limit, error, state,
+                     (rec.state != RUNNING) | safe_gate, gate, error[:, self.joint], rec.command[:, self.joint],
+                     reason=sup.status.reason if sup.state != RUNNING else "",
+                     extra={"missing_estimates": int(missing),
+                            "supervisor_transitions": [[round(t, 6), trig, st] for t, trig, st in sup.detections]})
 
 
 class ForceLoop:
@@ -389,7 +371,9 @@ class _ForceRig:
     def close(self) -> None:
         self.bench.close()
 
-    def run(self, scenario: Scenario, duration: float) -> Trace:
+    def run(self, scenario: Scenario, duration: float, supervised: bool = True) -> Trace:
+        """``duration`` s of the force task (after the 1 s tare) under ``scenario``; the force_controller's
+        contact supervisor runs either way (``supervised`` concerns joint_controller's supervisor alone)."""
         from experiments.force_bench import TARE_TIME
         from experiments.twin import closed_loop
         from force_control.safety import ContactSupervisor, SafetyLimits
@@ -501,10 +485,12 @@ def fault_window(sc: Scenario, period: float) -> tuple[float, float]:
     return onset, end
 
 
-def run_scenario(rig, sc: Scenario, duration: float = DURATION) -> tuple[Trace, FaultMeasures, dict]:
-    """Run scenario ``sc`` on built rig ``rig`` for ``duration`` s of its task; (trace, measures, verdict): the
-    verdict has the documented final states, the unsafe reasons and whether the loop was stopped."""
-    tr = rig.run(sc, duration)
+def run_scenario(rig, sc: Scenario, duration: float = DURATION, supervised: bool = True
+                 ) -> tuple[Trace, FaultMeasures, dict]:
+    """Run scenario ``sc`` on built rig ``rig`` for ``duration`` s of its task (``supervised``: see the module
+    docstring); (trace, measures, verdict): the verdict has the documented final states, the unsafe reasons,
+    the final gate state and the stop reason."""
+    tr = rig.run(sc, duration, supervised)
     onset, end = fault_window(sc, rig.period)
     m = measure(tr.t, tr.effort, tr.limit, tr.excursion, tr.state, tr.flagged, onset, end, rig.period,
                 rig.rig.unit)
@@ -595,7 +581,7 @@ def summary_table(rows: list[dict]) -> str:
 
 
 def campaign(out: Path, rigs=None, classes=None, duration: float = DURATION, seed: int = 1, plot: bool = True,
-             progress=None) -> dict:
+             progress=None, supervised: bool = True) -> dict:
     """Every class of ``classes`` (default all of fault_injection's) on every rig of ``rigs`` (default all),
     offline in lockstep: ``out/<rig>/<class>/results.json`` (+ ``plot.png``), ``out/summary.json`` and
     ``out/summary.md``; the summary document."""
@@ -614,8 +600,9 @@ def campaign(out: Path, rigs=None, classes=None, duration: float = DURATION, see
         try:
             for kind in classes:
                 sc = canonical(kind, rig)
-                tr, m, verdict = run_scenario(rig, sc, duration)
+                tr, m, verdict = run_scenario(rig, sc, duration, supervised)
                 doc = scenario_doc(rig, sc, m, verdict, duration)
+                doc["supervised"] = supervised
                 folder = out / name / kind
                 folder.mkdir(parents=True, exist_ok=True)
                 if plot:
@@ -631,7 +618,7 @@ def campaign(out: Path, rigs=None, classes=None, duration: float = DURATION, see
             rig.close()
     summary = {"schema": "experiments.fault_campaign/1", "experiment": "fault-campaign",
                "code_version": results.code_version(Path(__file__).resolve().parents[3]),
-               "duration_s": duration, "onset_s": ONSET, "seed": seed, "rigs": {n: vars(RIGS[n]) for n in rigs},
+               "duration_s": duration, "onset_s": ONSET, "seed": seed, "supervised": supervised, "rigs": {n: vars(RIGS[n]) for n in rigs},
                "scenarios": [{"rig": d["rig"], "fault_class": d["fault_class"],
                               "results": f"{d['rig']}/{d['fault_class']}/results.json",
                               **{k: v["value"] for k, v in d["measures"].items()},
