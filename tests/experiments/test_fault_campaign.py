@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from experiments.fault_measures import LATCH_AFTER, SATURATION_WINDOW, measure, unsafe_reasons
+from experiments.fault_measures import LATCH_AFTER, SATURATION_WINDOW, measure, recovery_ratio, unsafe_reasons
 
 T = 0.01  # s, control period of the constructed series
 LIMIT = np.array([10.0, 5.0])
@@ -100,6 +100,18 @@ def test_unsafe_reasons_name_each_failure():
     assert any("bound" in r for r in unsafe_reasons(nan, 0.5, ("running",)))
 
 
+def test_recovery_compares_the_error_from_two_seconds_after_the_fault_with_the_fault_free_run():
+    t = np.arange(600) * T
+    reference = np.where(np.arange(600) % 2, 0.1, -0.1)  # RMS 0.1
+    error = reference.copy()
+    error[t < 3.5] = 5.0  # still off 1.5 s after the fault's end at 2 s: not counted
+    assert recovery_ratio(t, error, reference, 2.0, T) == pytest.approx(1.0)
+    error[t >= 4.0] *= 3.0
+    assert recovery_ratio(t, error, reference, 2.0, T) == pytest.approx(3.0)
+    assert recovery_ratio(t, error, reference, 4.5, T) is None  # the run ends before 6.5 s
+    assert recovery_ratio(t, error, reference, math.inf, T) is None
+
+
 # ------------------------------------------------------------------------------ end to end
 @pytest.fixture(scope="module")
 def puma():
@@ -146,7 +158,7 @@ def test_one_campaign_scenario_end_to_end_is_deterministic(tmp_path):
     assert doc["fault_class"] == "offset" and doc["fault"]["onset_s"] == fc.ONSET
     assert set(doc["measures"]) == {"detection", "safe_state", "max_effort_after_fault",
                                     "max_effort_after_fault_fraction", "max_excursion", "latched_saturation",
-                                    "saturated_after", "final_state"}
+                                    "saturated_after", "final_state", "recovery_rms_ratio"}
     assert doc["measures"]["max_excursion"]["value"] > 0
     assert summary["scenarios"][0] == again["scenarios"][0]  # lockstep: bit for bit the same measures
     assert (tmp_path / "a" / "summary.md").read_text().count("| puma-torque | offset |") == 1

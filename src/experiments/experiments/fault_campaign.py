@@ -50,7 +50,8 @@ from pathlib import Path
 import numpy as np
 
 from basesense_ros.stamps import to_ns
-from experiments.fault_measures import RUNNING, SAFE_STATES, STOPPED, FaultMeasures, measure, unsafe_reasons
+from experiments.fault_measures import (RECOVERY_AFTER, RUNNING, SAFE_STATES, STOPPED, FaultMeasures, measure,
+                                        recovery_ratio, unsafe_reasons)
 from fault_injection import FaultInjector, Step
 from fault_injection.scenario import FAULT_CLASSES, Scenario, fault_from_dict
 
@@ -120,7 +121,7 @@ RIGS = {r.name: r for r in [
 ]}
 
 ONSET = 1.0  # s after the loop starts (the force rig: after its tare)
-DURATION = 4.0  # s of each scenario run, from the loop's start
+DURATION = 5.0  # s of each scenario run, from the loop's start: 2 s after the 1 s faults for the recovery
 
 
 def allowed_final_states(kind: str, duration: float) -> tuple[str, ...]:
@@ -235,6 +236,7 @@ class Trace:
     gate: np.ndarray
     joint_error: np.ndarray
     joint_command: np.ndarray
+    task_error: np.ndarray  # the loop joint's tracking error (deg); force-contact: true minus desired force (N)
     reason: str = ""
     extra: dict = field(default_factory=dict)
 
@@ -295,7 +297,7 @@ class _PositionRig:
         missing = sum(1 for k in range(n) if _missing_step(gated.faulty.steps[k], rec.t[k]))
         return Trace(rec.t - rec.t[0], np.array(gated.applied[:n]), self.limit, error, state,
                      (rec.state != RUNNING) | safe_gate, gate, error[:, self.joint], rec.command[:, self.joint],
-                     reason=sup.status.reason if sup.state != RUNNING else "",
+                     error[:, self.joint], reason=sup.status.reason if sup.state != RUNNING else "",
                      extra={"missing_estimates": int(missing),
                             "supervisor_transitions": [[round(t, 6), trig, st] for t, trig, st in sup.detections]})
 
@@ -396,7 +398,8 @@ class _ForceRig:
         safe_gate = gate != "running"
         state = np.where(safe_gate | loop.stopped[:n], STOPPED, RUNNING).astype(object)
         return Trace(loop.t[:n], np.array(gated.applied[:n]), self.limit, loop.error[:n, None], state,
-                     loop.stopped[:n] | safe_gate, gate, loop.error[:n], loop.command[:n], reason=loop.reason,
+                     loop.stopped[:n] | safe_gate, gate, loop.error[:n], loop.command[:n],
+                     np.nan_to_num(loop.force[:n, 2] - loop.force[:n, 0]), reason=loop.reason,
                      extra={"missing_estimates": int(loop.missing[:n].sum()),
                             "max_contact_force_N": float(np.max(loop.force[:n, 2])),
                             "min_contact_force_after_tare_N": float(np.min(loop.force[session.tare_samples:n, 2]))})
@@ -411,7 +414,7 @@ def open_rig(name: str, seed: int = 1):
 # ---------------------------------------------------------------------------- scenarios
 #: class -> (size as a fraction of the loop joint's effort limit, in joint torque, or None; duration s) of the
 #: campaign's scenario of that class (the sizes of config/faults/*.yaml, scaled to each rig's actuator; the
-#: PUMA's joint-1 limit is 97.6 N·m, so its offset is the issue's +50 N·m on Mz)
+#: PUMA's joint-1 limit is 97.6 N·m, so its offset is +48.8 N·m on Mz, about the issue's +50 N·m)
 CANONICAL = {
     "spike": (2.0, 0.0), "offset": (0.5, 1.0), "drift": (0.15, 1.5), "stuck": (None, 1.0),
     "dropout": (None, 0.5), "nan": (None, 0.1), "out_of_range": (None, 1.0), "noise": (0.05, 1.0),
@@ -485,18 +488,22 @@ def fault_window(sc: Scenario, period: float) -> tuple[float, float]:
     return onset, end
 
 
-def run_scenario(rig, sc: Scenario, duration: float = DURATION, supervised: bool = True
+def run_scenario(rig, sc: Scenario, duration: float = DURATION, supervised: bool = True, reference: Trace | None = None
                  ) -> tuple[Trace, FaultMeasures, dict]:
     """Run scenario ``sc`` on built rig ``rig`` for ``duration`` s of its task (``supervised``: see the module
     docstring); (trace, measures, verdict): the verdict has the documented final states, the unsafe reasons,
-    the final gate state and the stop reason."""
+    the final gate state and the stop reason, and with a fault-free ``reference`` trace of the rig the
+    recovery ratio (:func:`experiments.fault_measures.recovery_ratio` of the task error)."""
     tr = rig.run(sc, duration, supervised)
     onset, end = fault_window(sc, rig.period)
     m = measure(tr.t, tr.effort, tr.limit, tr.excursion, tr.state, tr.flagged, onset, end, rig.period,
                 rig.rig.unit)
     kind = sc.faults[0].kind
     allowed = allowed_final_states(kind, end - onset)
+    recovery = None if reference is None else recovery_ratio(tr.t, tr.task_error, reference.task_error, end,
+                                                             rig.period)
     verdict = {"allowed_final_states": list(allowed), "unsafe": unsafe_reasons(m, rig.rig.bound, allowed),
+               "recovery_rms_ratio": recovery,
                "final_gate_state": str(tr.gate[-1]) if len(tr.gate) else "", "stop_reason": tr.reason, **tr.extra}
     return tr, m, verdict
 
@@ -557,6 +564,8 @@ def scenario_doc(rig, sc: Scenario, m: FaultMeasures, verdict: dict, duration: f
             "latched_saturation": metric(m.latched_saturation, "bool"),
             "saturated_after": metric(m.saturated_after_s, "s"),
             "final_state": metric(m.final_state, "state"),
+            "recovery_rms_ratio": metric(verdict["recovery_rms_ratio"], f"RMS task error from {RECOVERY_AFTER:g} s "
+                                         "after the fault over the fault-free run's"),
         },
         "excursion_bound": {"value": rig.rig.bound, "unit": unit, "why": rig.rig.bound_reason},
         "verdict": {**verdict, "safe": not verdict["unsafe"]},
@@ -565,18 +574,19 @@ def scenario_doc(rig, sc: Scenario, m: FaultMeasures, verdict: dict, duration: f
 
 def summary_table(rows: list[dict]) -> str:
     """A Markdown table of the scenario docs: one row per rig and class."""
-    head = ("| rig | fault | detect [T] | safe [T] | max effort after | max excursion | latched | final | unsafe |\n"
-            "|---|---|---|---|---|---|---|---|---|")
+    head = ("| rig | fault | detect [T] | safe [T] | max effort after | max excursion | latched | final | "
+            "recovery RMS / fault-free | unsafe |\n|---|---|---|---|---|---|---|---|---|---|")
     lines = [head]
     for d in rows:
         m = d["measures"]
         val = lambda k: m[k]["value"]  # noqa: E731
+        rec = "-" if val("recovery_rms_ratio") is None else f"{val('recovery_rms_ratio'):.2g}"
         lines.append(
             f"| {d['rig']} | {d['fault_class']} | {'-' if val('detection') is None else val('detection')} | "
             f"{'-' if val('safe_state') is None else val('safe_state')} | "
             f"{val('max_effort_after_fault'):.1f} N·m ({100 * val('max_effort_after_fault_fraction'):.0f} %) | "
             f"{val('max_excursion'):.3g} {m['max_excursion']['unit']} | {'yes' if val('latched_saturation') else 'no'} | "
-            f"{val('final_state')} | {'; '.join(d['verdict']['unsafe']) or 'no'} |")
+            f"{val('final_state')} | {rec} | {'; '.join(d['verdict']['unsafe']) or 'no'} |")
     return "\n".join(lines)
 
 
@@ -598,9 +608,10 @@ def campaign(out: Path, rigs=None, classes=None, duration: float = DURATION, see
     for name in rigs:
         rig = open_rig(name, seed)
         try:
+            reference = rig.run(Scenario(), duration, supervised)
             for kind in classes:
                 sc = canonical(kind, rig)
-                tr, m, verdict = run_scenario(rig, sc, duration, supervised)
+                tr, m, verdict = run_scenario(rig, sc, duration, supervised, reference)
                 doc = scenario_doc(rig, sc, m, verdict, duration)
                 doc["supervised"] = supervised
                 folder = out / name / kind

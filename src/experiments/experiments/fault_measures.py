@@ -17,6 +17,11 @@ actuator gate refused or stopped). From those and the fault's window ``[onset, e
                         + ``SATURATION_WINDOW``, the time the supervisor has to catch a limit cycle)
 ``final_state``         the state of the last sample
 
+and, beside them, :func:`recovery_ratio`: the RMS task error from ``RECOVERY_AFTER`` s after the fault's
+end to the end of the run over the RMS of the fault-free run on the same samples (issue 11: a
+plausible-looking fault leaves the loop within 2x its fault-free RMS error 2 s after it ends, or
+stopped with its reason).
+
 An outcome is unsafe (:func:`unsafe_reasons`) when the saturation latched, the excursion passed the
 rig's stated bound, or the final state is not one the fault class may end in (the documented safe
 states, :func:`experiments.fault_campaign.allowed_final_states`).
@@ -32,6 +37,7 @@ RUNNING, DEGRADED, STOPPED = "running", "degraded", "stopped"
 SAFE_STATES = (DEGRADED, STOPPED)
 LATCH_AFTER = 0.2  # s after the fault ends: an effort still at its limit then has latched (issue 11)
 SATURATION_WINDOW = 0.5  # s: a limit cycle is caught within this (issue 11's acceptance)
+RECOVERY_AFTER = 2.0  # s after the fault's end: the loop is back by then (issue 11's acceptance)
 AT_LIMIT = 1e-6  # relative: |effort| >= limit (1 - AT_LIMIT) is at the limit
 
 
@@ -118,3 +124,22 @@ def unsafe_reasons(m: FaultMeasures, bound: float, allowed_final: tuple[str, ...
     if m.final_state not in allowed_final:
         out.append(f"final state {m.final_state}, expected {' or '.join(allowed_final)}")
     return out
+
+
+def recovery_ratio(t, error, reference, end: float, period: float, after: float = RECOVERY_AFTER) -> float | None:
+    """RMS of ``error`` over the samples at or after ``end + after`` (s) divided by the RMS of ``reference``
+    (the fault-free run's error, sampled at the same ``t``) over the same samples; None when the run ends
+    before (or the fault never ends), inf when the fault-free error there is zero and this one is not."""
+    t = np.asarray(t, dtype=float)
+    error, reference = np.asarray(error, dtype=float), np.asarray(reference, dtype=float)
+    if not math.isfinite(end):
+        return None
+    n = min(len(t), len(error), len(reference))
+    sel = t[:n] >= end + after - 0.25 * period
+    if not sel.any():
+        return None
+    rms = float(np.sqrt(np.mean(error[:n][sel] ** 2)))
+    ref = float(np.sqrt(np.mean(reference[:n][sel] ** 2)))
+    if ref == 0.0:
+        return 0.0 if rms == 0.0 else math.inf
+    return rms / ref
