@@ -126,7 +126,7 @@ def test_a_stray_publisher_is_refused_by_the_actuator_gate_and_the_arm_resumes(p
     from experiments import fault_campaign as fc
 
     sc = fc.scenario(fc.fault_spec("stray_command", puma, 0.5, 0.3, 0.5))
-    tr, m, verdict = fc.run_scenario(puma, sc, 1.5)
+    tr, m, verdict = fc.run_scenario(puma, sc, 1.5, supervised=False)  # the gate alone
     inside = (tr.t >= 0.5 - 1e-9) & (tr.t < 0.8 - 1e-9)
     assert np.all(tr.gate[inside] == "refusing") and np.all(tr.gate[~inside] == "running")
     assert np.all(tr.effort[inside] == 0.0)  # braked: no actuator effort

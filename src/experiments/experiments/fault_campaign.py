@@ -241,6 +241,39 @@ class Trace:
     extra: dict = field(default_factory=dict)
 
 
+class CheckedEstimator:
+    """ft_estimator's estimator behind its plausibility check, in the node's order
+    (:meth:`ft_estimator.node.FtEstimatorNode._estimate`): the calibrated wrench is checked
+    (:class:`ft_estimator.plausibility.Plausibility`, the velocity of the filter one sample back; tare mode:
+    no acceleration); a plausible one is accepted and estimated, an implausible one never reaches the
+    estimator and is answered with every effort NaN (the node's mark of an invalid estimate).
+    ``invalid`` counts those."""
+
+    def __init__(self, estimator, plausibility):
+        self.estimator, self.plausibility = estimator, plausibility
+        self.invalid = 0
+        self.first_failed = None  # the first failing Verdict
+
+    def update(self, t: float, q, wrench, v=None):
+        est = self.estimator
+        calibrated = est.calibration.apply(wrench)
+        last = est.last
+        result = self.plausibility.check(t, q, calibrated, None if last is None else last.velocity,
+                                         last.acceleration if last is not None and est.config.mode == "dynamic"
+                                         else None)
+        if not result.ok:
+            self.invalid += 1
+            self.first_failed = self.first_failed or result.failed
+            return None
+        self.plausibility.accept(t, calibrated)
+        return est.update(t, q, wrench, v)
+
+    def output(self, estimate) -> np.ndarray:
+        if estimate is None:
+            return np.full(len(self.estimator.output_index), np.nan)
+        return self.estimator.output(estimate)
+
+
 class _PositionRig:
     """The simulator, model, law and trajectory of a position rig, built once from its catalog plan."""
 
@@ -272,7 +305,8 @@ class _PositionRig:
     def run(self, scenario: Scenario, duration: float, supervised: bool = True) -> Trace:
         """``duration`` s of the loop under ``scenario``: the joint_controller node's computation
         (:class:`experiments.twin.PositionStep`), with its safety supervisor as the plan configures it
-        (``supervised=False``: ``supervisor.enabled`` off, the loop as it was before the supervisor)."""
+        and ft_estimator's plausibility check (``supervised=False``: ``supervisor.enabled`` and the
+        plausibility check off, the loop as it was before them)."""
         from experiments.twin import PositionStep, closed_loop, tare_estimator
         from joint_controllers.config import joint_configs, supervisor, trajectory_spec
         from joint_controllers.laws import ArmController
@@ -285,6 +319,10 @@ class _PositionRig:
         sup = supervisor({**self.values, "supervisor.enabled": bool(supervised and
                                                                      self.values["supervisor.enabled"])}, self.model)
         estimator = tare_estimator(self.model) if any(controller.needs_estimate) else None
+        if estimator is not None and supervised:
+            from ft_estimator.plausibility import Plausibility
+
+            estimator = CheckedEstimator(estimator, Plausibility(self.model))
         steps = int(round(duration / self.period))
         step = PositionStep(self.model, controller, traj, steps, estimator, bool(self.values["gravity_feedforward"]),
                             supervisor=sup, relayed=lambda k, s: not _missing(gated.faulty, s))
@@ -299,56 +337,80 @@ class _PositionRig:
                      (rec.state != RUNNING) | safe_gate, gate, error[:, self.joint], rec.command[:, self.joint],
                      error[:, self.joint], reason=sup.status.reason if sup.state != RUNNING else "",
                      extra={"missing_estimates": int(missing),
+                            "implausible_wrenches": int(getattr(estimator, "invalid", 0)),
+                            "first_implausible": (None if getattr(estimator, "first_failed", None) is None
+                                                  else estimator.first_failed.message),
                             "supervisor_transitions": [[round(t, 6), trig, st] for t, trig, st in sup.detections]})
 
 
 class ForceLoop:
     """The force_controller node fed by ft_estimator (tare on the first sample, ``estimate_tare="first"`` of
-    :func:`experiments.force_bench.run`), sample by sample, behind the injector: a sample the fault made
-    unusable is answered with the last wrench used (module section docstring)."""
+    :func:`experiments.force_bench.run`), sample by sample, behind the injector, as the node answers
+    (force_control.node): a sample whose wrench the fault made unusable is answered with the last wrench
+    and estimate received and marked missing; with ``plausibility`` (ft_estimator's check, the node's
+    order: :class:`CheckedEstimator`) an implausible wrench gives an all-NaN estimate, marked invalid. The
+    session's supervisor (if configured) acts on those marks; without one the last inputs are used."""
 
-    def __init__(self, gated: GatedSim, bench, session, steps: int):
+    def __init__(self, gated: GatedSim, bench, session, steps: int, plausibility=None):
         self.gated, self.bench, self.session = gated, bench, session
+        self.plausibility = plausibility
         self.t = np.zeros(steps)
         self.error = np.zeros(steps)
         self.command = np.zeros(steps)
         self.force = np.zeros((steps, 3))  # f_des, f_meas, f_true
         self.stopped = np.zeros(steps, dtype=bool)
+        self.safety = np.full(steps, RUNNING, dtype=object)
         self.missing = np.zeros(steps, dtype=bool)
+        self.invalid = 0
         self.reason = ""
         self.origin: int | None = None
         self.w_first = None
         self.wrench = None
+        self.est = None
 
     def __call__(self, k: int, s):
         from ft_estimator.modes import SampleTerms, tare_torques
+        from joint_controllers.supervisor import EST_INVALID, EST_MISSING, EST_OK
 
         bench, j = self.bench, self.bench.setup.joint
         stamp = to_ns(s.time)
         if self.origin is None:
             self.origin = stamp
+        t = (stamp - self.origin) * 1e-9
         missing = _missing(self.gated.faulty, s)
-        if not missing or self.wrench is None:
+        inputs = EST_MISSING if missing else EST_OK
+        if not missing:
             self.wrench = s.wrench.copy()
-        if self.w_first is None:
-            self.w_first = self.wrench.copy()
-        tau_est = np.zeros(bench.n)
-        if k >= self.session.tare_samples:
-            tau_est = tare_torques(SampleTerms(bench.model, s.position), self.wrench, self.w_first)
-        out = self.session.step(s.position, s.velocity, self.wrench, tau_est)
-        self.t[k], self.missing[k] = (stamp - self.origin) * 1e-9, missing
+            if self.w_first is None:
+                self.w_first = self.wrench.copy()  # ft_estimator's tare: its first sample
+            est = tare_torques(SampleTerms(bench.model, s.position), self.wrench, self.w_first)
+            if self.plausibility is not None:
+                result = self.plausibility.check(t, s.position, self.wrench)
+                if result.ok:
+                    self.plausibility.accept(t, self.wrench)
+                else:
+                    est, inputs = np.full(bench.n, np.nan), EST_INVALID
+                    self.invalid += 1
+            self.est = est
+        wrench = np.zeros(6) if self.wrench is None else self.wrench
+        tau_est = np.zeros(bench.n) if self.est is None else self.est
+        if k < self.session.tare_samples and inputs == EST_OK:
+            tau_est = np.zeros(bench.n)  # the bench's rule: no estimate is used during the tare
+        out = self.session.step(s.position, s.velocity, wrench, tau_est, inputs, now=stamp * 1e-9)
+        self.t[k], self.missing[k] = t, missing
         self.error[k] = s.true_position[j] - bench.q0[j]
         self.command[k] = out.command[j]
         self.force[k] = (out.f_des, out.f_meas, float(bench.geometry.normal @ s.contact_force))
         self.stopped[k] = out.stopped
-        if out.stopped and not self.reason:
-            self.reason = out.reason
+        self.safety[k] = out.safety
+        if (out.stopped or out.safety != RUNNING) and not self.reason:
+            self.reason = out.reason or (self.session.guard.status.reason if self.session.guard else "")
         return out.command if np.all(np.isfinite(out.command)) else None
 
 
 class _ForceRig:
-    """The force bench of force-step (set-up, explicit law and gains, the force_controller's safety supervisor
-    with force-step's force limit), built once."""
+    """The force bench of force-step (set-up, explicit law and gains, the force_controller's contact supervisor
+    with force-step's force limit, and its safety supervisor at the node's defaults), built once."""
 
     LAW = "explicit"
     STEP = 10.0  # N, force-step's
@@ -374,13 +436,16 @@ class _ForceRig:
         self.bench.close()
 
     def run(self, scenario: Scenario, duration: float, supervised: bool = True) -> Trace:
-        """``duration`` s of the force task (after the 1 s tare) under ``scenario``; the force_controller's
-        contact supervisor runs either way (``supervised`` concerns joint_controller's supervisor alone)."""
+        """``duration`` s of the force task (after the 1 s tare) under ``scenario``; the contact supervisor
+        runs either way; ``supervised``: the session's safety supervisor (the force_controller node's
+        default ``supervisor.*``) and ft_estimator's plausibility check (off: the loop as before them)."""
         from experiments.force_bench import TARE_TIME
         from experiments.twin import closed_loop
         from force_control.safety import ContactSupervisor, SafetyLimits
         from force_control.schedules import StepSchedule
         from force_control.session import ForceSession, SessionConfig
+        from ft_estimator.plausibility import Plausibility
+        from joint_controllers.supervisor import SupervisorConfig
 
         bench = self.bench
         cycle = bench.cycle(self.LAW, self.gains)
@@ -388,19 +453,25 @@ class _ForceRig:
         config = SessionConfig(law=cycle.name, gains={}, task=bench.task, effort_limits=tuple(bench.effort),
                                period=bench.period, schedule=StepSchedule(self.STEP, 0.1),
                                hold_gains=tuple((o.kp, o.kd) for o in bench.outer),
-                               hold_positions=tuple(bench.q0), tare_time=TARE_TIME)
+                               hold_positions=tuple(bench.q0), tare_time=TARE_TIME,
+                               supervisor=SupervisorConfig(period=bench.period) if supervised else None)
         session = ForceSession(bench.model, config, cycle=cycle)
         gated = GatedSim(FaultySim(self.sim, FaultInjector(scenario, command_length=len(self.q0))))
         steps = session.tare_samples + int(round(duration / bench.period))
-        loop = ForceLoop(gated, bench, session, steps)
+        loop = ForceLoop(gated, bench, session, steps, Plausibility(bench.model) if supervised else None)
         _, n = closed_loop(gated, gated.reset(bench.q0), loop, steps)
         gate = np.array(gated.states[:n], dtype=object)
         safe_gate = gate != "running"
-        state = np.where(safe_gate | loop.stopped[:n], STOPPED, RUNNING).astype(object)
+        safety = loop.safety[:n]
+        # the safety supervisor's state; a stop of the contact supervisor (or the gate's) while it runs
+        state = np.where(safe_gate | ((safety == RUNNING) & loop.stopped[:n]), STOPPED, safety).astype(object)
+        guard = session.guard
         return Trace(loop.t[:n], np.array(gated.applied[:n]), self.limit, loop.error[:n, None], state,
-                     loop.stopped[:n] | safe_gate, gate, loop.error[:n], loop.command[:n],
+                     (state != RUNNING), gate, loop.error[:n], loop.command[:n],
                      np.nan_to_num(loop.force[:n, 2] - loop.force[:n, 0]), reason=loop.reason,
-                     extra={"missing_estimates": int(loop.missing[:n].sum()),
+                     extra={"missing_estimates": int(loop.missing[:n].sum()), "implausible_wrenches": loop.invalid,
+                            "supervisor_transitions": [] if guard is None else
+                            [[round(t, 6), trig, st] for t, trig, st in guard.detections],
                             "max_contact_force_N": float(np.max(loop.force[:n, 2])),
                             "min_contact_force_after_tare_N": float(np.min(loop.force[session.tare_samples:n, 2]))})
 
