@@ -29,10 +29,11 @@ Rigs (:data:`RIGS`):
 
 What the nodes do with a sample the fault makes unusable, modelled here as over DDS: a wrench that
 is dropped, stamped with another sample's stamp (stale, duplicate) or non-finite (ft_estimator drops
-it with a warning) gives no estimate for that sample; joint_controller then answers after its
-``estimate_timeout`` with the torque loop's integral held (joint_controllers.node), force_controller
-with the last wrench and estimate it used (force_control.node; offline its torque estimate is
-recomputed from that wrench at the current position). A stray command publisher puts a second
+it with a warning) gives no estimate for that sample (missing); an implausible one
+(:class:`CheckedEstimator`) an all-NaN estimate (invalid). joint_controller answers a sample without
+a usable estimate with the torque loop's integral held and its supervisor counts it
+(:class:`joint_controllers.supervisor.SupervisedArm`); force_controller passes the last wrench and
+estimate received with the mark to its session (force_control.node, :class:`ForceLoop`). A stray command publisher puts a second
 publisher on ``effort_command`` for the fault's window: arm_sim's actuator gate
 (:mod:`arm_sim.actuator_gate`, ``refuse_multiple_publishers`` on, its default) refuses every command
 and brakes, until one publisher is left. ``kill_node`` of ft_estimator: no estimate from its onset on.
