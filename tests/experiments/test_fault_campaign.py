@@ -162,3 +162,14 @@ def test_one_campaign_scenario_end_to_end_is_deterministic(tmp_path):
     assert doc["measures"]["max_excursion"]["value"] > 0
     assert summary["scenarios"][0] == again["scenarios"][0]  # lockstep: bit for bit the same measures
     assert (tmp_path / "a" / "summary.md").read_text().count("| puma-torque | offset |") == 1
+
+
+def test_an_implausible_spike_is_flagged_at_its_own_sample_and_not_used(puma):
+    from experiments import fault_campaign as fc
+
+    tr, m, verdict = fc.run_scenario(puma, fc.canonical("spike", puma, onset=0.5), 1.0)
+    assert verdict["implausible_wrenches"] == 1  # ft_estimator answered that sample with NaN efforts
+    assert m.detection_periods == 0 and int(tr.flagged.sum()) == 1
+    assert m.final_state == "running"  # one invalid sample is below supervisor.estimate_periods
+    _, bare, _ = fc.run_scenario(puma, fc.canonical("spike", puma, onset=0.5), 1.0, supervised=False)
+    assert bare.detection_periods is None

@@ -253,6 +253,7 @@ class CheckedEstimator:
     def __init__(self, estimator, plausibility):
         self.estimator, self.plausibility = estimator, plausibility
         self.invalid = 0
+        self.invalid_t: list[float] = []  # s (the node's time), the samples answered invalid
         self.first_failed = None  # the first failing Verdict
 
     def update(self, t: float, q, wrench, v=None):
@@ -264,6 +265,7 @@ class CheckedEstimator:
                                          else None)
         if not result.ok:
             self.invalid += 1
+            self.invalid_t.append(float(t))
             self.first_failed = self.first_failed or result.failed
             return None
         self.plausibility.accept(t, calibrated)
@@ -333,9 +335,13 @@ class _PositionRig:
         safe_gate = gate != "running"
         state = np.where(safe_gate, STOPPED, rec.state).astype(object)
         error = np.degrees(rec.qd - rec.q_true)
+        t = rec.t - rec.t[0]
+        # ft_estimator's ERROR diagnostics: the samples it answered with an invalid (all-NaN) estimate
+        invalid = np.isin(np.round(t * 1e9).astype(np.int64),
+                          np.round(np.array(getattr(estimator, "invalid_t", [])) * 1e9).astype(np.int64))
         missing = sum(1 for k in range(n) if _missing_step(gated.faulty.steps[k], rec.t[k]))
-        return Trace(rec.t - rec.t[0], np.array(gated.applied[:n]), self.limit, error, state,
-                     (rec.state != RUNNING) | safe_gate, gate, error[:, self.joint], rec.command[:, self.joint],
+        return Trace(t, np.array(gated.applied[:n]), self.limit, error, state,
+                     (rec.state != RUNNING) | safe_gate | invalid, gate, error[:, self.joint], rec.command[:, self.joint],
                      error[:, self.joint], reason=sup.status.reason if sup.state != RUNNING else "",
                      extra={"missing_estimates": int(missing),
                             "implausible_wrenches": int(getattr(estimator, "invalid", 0)),
@@ -362,6 +368,7 @@ class ForceLoop:
         self.stopped = np.zeros(steps, dtype=bool)
         self.safety = np.full(steps, RUNNING, dtype=object)
         self.missing = np.zeros(steps, dtype=bool)
+        self.invalid_at = np.zeros(steps, dtype=bool)  # ft_estimator answered an invalid estimate
         self.invalid = 0
         self.reason = ""
         self.origin: int | None = None
@@ -392,6 +399,7 @@ class ForceLoop:
                 else:
                     est, inputs = np.full(bench.n, np.nan), EST_INVALID
                     self.invalid += 1
+                    self.invalid_at[k] = True
             self.est = est
         wrench = np.zeros(6) if self.wrench is None else self.wrench
         tau_est = np.zeros(bench.n) if self.est is None else self.est
@@ -468,7 +476,7 @@ class _ForceRig:
         state = np.where(safe_gate | ((safety == RUNNING) & loop.stopped[:n]), STOPPED, safety).astype(object)
         guard = session.guard
         return Trace(loop.t[:n], np.array(gated.applied[:n]), self.limit, loop.error[:n, None], state,
-                     (state != RUNNING), gate, loop.error[:n], loop.command[:n],
+                     (state != RUNNING) | loop.invalid_at[:n], gate, loop.error[:n], loop.command[:n],
                      np.nan_to_num(loop.force[:n, 2] - loop.force[:n, 0]), reason=loop.reason,
                      extra={"missing_estimates": int(loop.missing[:n].sum()), "implausible_wrenches": loop.invalid,
                             "supervisor_transitions": [] if guard is None else

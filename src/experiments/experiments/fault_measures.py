@@ -4,8 +4,8 @@ A scenario run gives, once per control period: the time t (s since the first sam
 commanded on every joint and its limit, the position excursion from the desired path (one number a
 sample, in the rig's unit), the loop's state (``running``, ``degraded``, ``stopped``: the
 supervisor's, or ``running`` throughout for a loop without one) and whether anything flagged the
-fault (a diagnostic above OK: the supervisor left ``running``, the estimate was marked invalid, the
-actuator gate refused or stopped). From those and the fault's window ``[onset, end)``:
+fault at ERROR (the supervisor left ``running``, ft_estimator answered the sample with an invalid
+estimate, the actuator gate refused or stopped; a wrench dropped with a warning is not a flag). From those and the fault's window ``[onset, end)``:
 
 ``detection_periods``   control periods from the onset to the first flagged sample (None: never)
 ``safe_periods``        control periods from the onset to the first sample in a safe state
