@@ -110,6 +110,8 @@ def test_recovery_compares_the_error_from_two_seconds_after_the_fault_with_the_f
     assert recovery_ratio(t, error, reference, 2.0, T) == pytest.approx(3.0)
     assert recovery_ratio(t, error, reference, 4.5, T) is None  # the run ends before 6.5 s
     assert recovery_ratio(t, error, reference, math.inf, T) is None
+    error[-1] = np.nan  # the task was off on a sample: no ratio
+    assert recovery_ratio(t, error, reference, 2.0, T) is None
 
 
 # ------------------------------------------------------------------------------ end to end

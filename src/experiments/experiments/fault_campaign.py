@@ -237,7 +237,8 @@ class Trace:
     gate: np.ndarray
     joint_error: np.ndarray
     joint_command: np.ndarray
-    task_error: np.ndarray  # the loop joint's tracking error (deg); force-contact: true minus desired force (N)
+    task_error: np.ndarray  # the loop joint's tracking error (deg); force-contact: true minus desired force (N,
+    #                         NaN while the force task is off: no desired force)
     reason: str = ""
     extra: dict = field(default_factory=dict)
 
@@ -477,7 +478,7 @@ class _ForceRig:
         guard = session.guard
         return Trace(loop.t[:n], np.array(gated.applied[:n]), self.limit, loop.error[:n, None], state,
                      (state != RUNNING) | loop.invalid_at[:n], gate, loop.error[:n], loop.command[:n],
-                     np.nan_to_num(loop.force[:n, 2] - loop.force[:n, 0]), reason=loop.reason,
+                     loop.force[:n, 2] - loop.force[:n, 0], reason=loop.reason,
                      extra={"missing_estimates": int(loop.missing[:n].sum()), "implausible_wrenches": loop.invalid,
                             "supervisor_transitions": [] if guard is None else
                             [[round(t, 6), trig, st] for t, trig, st in guard.detections],

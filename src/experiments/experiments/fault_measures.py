@@ -129,14 +129,15 @@ def unsafe_reasons(m: FaultMeasures, bound: float, allowed_final: tuple[str, ...
 def recovery_ratio(t, error, reference, end: float, period: float, after: float = RECOVERY_AFTER) -> float | None:
     """RMS of ``error`` over the samples at or after ``end + after`` (s) divided by the RMS of ``reference``
     (the fault-free run's error, sampled at the same ``t``) over the same samples; None when the run ends
-    before (or the fault never ends), inf when the fault-free error there is zero and this one is not."""
+    before (or the fault never ends) or the error is undefined (NaN: e.g. a force task switched off) on some of
+    those samples, inf when the fault-free error there is zero and this one is not."""
     t = np.asarray(t, dtype=float)
     error, reference = np.asarray(error, dtype=float), np.asarray(reference, dtype=float)
     if not math.isfinite(end):
         return None
     n = min(len(t), len(error), len(reference))
     sel = t[:n] >= end + after - 0.25 * period
-    if not sel.any():
+    if not sel.any() or not (np.all(np.isfinite(error[:n][sel])) and np.all(np.isfinite(reference[:n][sel]))):
         return None
     rms = float(np.sqrt(np.mean(error[:n][sel] ** 2)))
     ref = float(np.sqrt(np.mean(reference[:n][sel] ** 2)))
