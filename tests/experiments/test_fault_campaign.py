@@ -1,5 +1,5 @@
 """The fault campaign's measures on constructed series (each can fail), and campaign scenarios end to end
-(offline lockstep twins, deterministic)."""
+(offline lockstep twins, deterministic; marked slow: seconds of simulation each)."""
 import json
 import math
 
@@ -124,6 +124,7 @@ def puma():
     rig.close()
 
 
+@pytest.mark.slow
 def test_a_stray_publisher_is_refused_by_the_actuator_gate_and_the_arm_resumes(puma):
     from experiments import fault_campaign as fc
 
@@ -136,6 +137,7 @@ def test_a_stray_publisher_is_refused_by_the_actuator_gate_and_the_arm_resumes(p
     assert verdict["final_gate_state"] == "running"
 
 
+@pytest.mark.slow
 def test_a_killed_estimator_is_caught_by_the_supervisor_and_missed_without_it(puma):
     from experiments import fault_campaign as fc
 
@@ -150,6 +152,7 @@ def test_a_killed_estimator_is_caught_by_the_supervisor_and_missed_without_it(pu
     assert bare_verdict["unsafe"] == ["final state running, expected degraded or stopped"]
 
 
+@pytest.mark.slow
 def test_one_campaign_scenario_end_to_end_is_deterministic(tmp_path):
     from experiments import fault_campaign as fc
 
@@ -166,6 +169,7 @@ def test_one_campaign_scenario_end_to_end_is_deterministic(tmp_path):
     assert (tmp_path / "a" / "summary.md").read_text().count("| puma-torque | offset |") == 1
 
 
+@pytest.mark.slow
 def test_an_implausible_spike_is_flagged_at_its_own_sample_and_not_used(puma):
     from experiments import fault_campaign as fc
 
