@@ -124,13 +124,19 @@ def main(argv=None) -> int:
         for (kind, why), n in sorted(reasons.items()):
             print(f"    unsafe: {kind}: {why}... x{n}")
         sys.stdout.flush()
+        if args.json:  # after every rig: a long run interrupted keeps the rigs done
+            write(args.json, doc)
     print(f"\ntotal {time.monotonic() - begun:.0f} s wall; load average {os.getloadavg()[0]:.2f}")
     if args.json:
-        path = Path(args.json)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(doc, indent=1) + "\n")
-        print(f"\nwritten {path}")
+        print(f"written {write(args.json, doc)}")
     return 0
+
+
+def write(path, doc) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(doc, indent=1) + "\n")
+    return path
 
 
 if __name__ == "__main__":
