@@ -20,7 +20,8 @@ if an effort is at its limit on any sample at or after 0.2 s past the fault's en
 + 0.5 s for a fault to the end of the run), if the position excursion from the desired path exceeds
 the rig's stated bound (RIGS[...].bound), or if the final state is not one the class may end in
 (allowed_final_states: a fault to the end of the run must leave the loop degraded or stopped).
-Printed: per rig, the unsafe count (goal 0) with the reasons by class, and the detection latency
+Printed: per rig, the unsafe count (goal 0) with the reasons by class (latched saturation: s at the
+limit; excursion: in the rig's unit; final state), and the detection latency
 (control periods from onset to the first flagged sample) per class: median, p95, max and how many
 of the class' faults were never flagged. ``--json`` writes every scenario and the tables.
 """
@@ -117,12 +118,16 @@ def main(argv=None) -> int:
         for kind, row in table.items():
             print(f"  {kind:16s} {row['faults']:4d} {row['unsafe']:6d} {row['never_flagged']:9d} "
                   f"{fmt(row['latency_median']):>8s} {fmt(row['latency_p95']):>6s} {fmt(row['latency_max']):>5s}")
-        reasons = defaultdict(int)
+        reasons = defaultdict(list)  # (class, kind of reason) -> the measure of each outcome
         for r in unsafe:
             for why in r["unsafe"]:
-                reasons[(r["class"], why.split(" ")[0] + " " + why.split(" ")[1])] += 1
-        for (kind, why), n in sorted(reasons.items()):
-            print(f"    unsafe: {kind}: {why}... x{n}")
+                what = why.split(" ")[0]  # effort (latched), excursion, final (state)
+                value = {"effort": r["saturated_after_s"], "excursion": r["max_excursion"]}.get(what)
+                reasons[(r["class"], what)].append(value)
+        for (kind, what), values in sorted(reasons.items()):
+            shown = [v for v in values if v is not None]
+            span = f", {min(shown):.3g} to {max(shown):.3g}" if shown else ""
+            print(f"    unsafe: {kind}: {what} x{len(values)}{span}")
         sys.stdout.flush()
         if args.json:  # after every rig: a long run interrupted keeps the rigs done
             write(args.json, doc)
