@@ -286,7 +286,8 @@ def run_fault_campaign(args: argparse.Namespace) -> int:
     for value, known, what in ((args.rig or [], fc.RIGS, "rig"), (args.fault or [], FAULT_CLASSES, "fault class")):
         bad = [v for v in value if v not in known]
         if bad:
-            raise CommandError(f"unknown {what} {bad}; {what}s are: {', '.join(known)}")
+            raise CommandError(f"unknown {what} {bad}; the {what}es are: {', '.join(known)}" if what.endswith("s")
+                               else f"unknown {what} {bad}; the {what}s are: {', '.join(known)}")
     if args.controller or args.robot:
         raise CommandError(f"{FAULT_CAMPAIGN} takes --rig (one of {', '.join(fc.RIGS)}), not --controller/--robot")
     duration = fc.DURATION if args.duration is None else args.duration
