@@ -24,6 +24,8 @@ import numpy as np
 import pinocchio as pin
 
 from arm_description.chain import Chain
+from basesense_io import InputError
+from basesense_io.urdf import parse_urdf, read_urdf
 
 SENSOR_FRAME = "base_ft_sensor"
 
@@ -86,13 +88,16 @@ class ArmModel:
         self.source = source
         self.urdf_xml = urdf_xml
         self.sensor_frame = sensor_frame
-        root = ET.fromstring(urdf_xml)
+        root = parse_urdf(urdf_xml, source)
         link_names = {link.get("name") for link in root.findall("link")}
         if sensor_frame not in link_names:
             raise ValueError(
                 f"sensor frame '{sensor_frame}' is not a link of {source}; links: {sorted(link_names)}"
             )
-        self.model = pin.buildModelFromXML(urdf_xml)
+        try:
+            self.model = pin.buildModelFromXML(urdf_xml)
+        except (RuntimeError, ValueError) as err:  # pinocchio's URDF parser: a URDF it cannot build
+            raise InputError(source, "", f"not a URDF pinocchio can build ({err})") from None
         self.data = self.model.createData()
         self._sensor_id = self.model.getFrameId(sensor_frame)
         above = ET.tostring(_strip_below(root, sensor_frame), encoding="unicode")
@@ -105,11 +110,13 @@ class ArmModel:
 
     @classmethod
     def from_urdf(cls, path: str | Path, sensor_frame: str = SENSOR_FRAME) -> "ArmModel":
-        """The model of the URDF file ``path`` (FileNotFoundError if there is none)."""
+        """The model of the URDF file ``path`` (FileNotFoundError if there is none; an
+        :class:`basesense_io.InputError` if it is not a URDF: not text, not well-formed XML, ...)."""
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"URDF file not found: {path}")
-        return cls(path.read_text(), sensor_frame, source=str(path))
+        text, _ = read_urdf(path)
+        return cls(text, sensor_frame, source=str(path))
 
     # ----------------------------------------------------------------- structure
     def _joint_infos(self, root: ET.Element) -> list[JointInfo]:
@@ -174,6 +181,29 @@ class ArmModel:
             model.inertias[f.parentJoint] += pin.Inertia(mass, point, np.zeros((3, 3)))
         self.data = self.model.createData()
         self.floating_data = self.floating.createData()
+
+    def set_payload(self, mass: float, com=(0.0, 0.0, 0.0), frame: str = "tool0") -> None:
+        """The load held by the body carrying ``frame`` as a point mass ``mass`` (kg) at ``com`` (m,
+        ``frame`` axes), in both models; it replaces the previous call's load (0 kg: none). The
+        inertias before the first call are kept, so identified parameters must be applied before it."""
+        if not (np.isfinite(mass) and mass >= 0.0):
+            raise ValueError(f"payload mass must be a finite value >= 0 kg, got {mass}")
+        com = np.asarray(com, dtype=float).reshape(3)
+        if not np.all(np.isfinite(com)):
+            raise ValueError(f"payload com must be three finite values (m), got {com.tolist()}")
+        if not self.model.existFrame(frame):
+            raise ValueError(f"payload frame '{frame}' is not a frame of {self.source}")
+        if getattr(self, "_unloaded", None) is None:
+            self._unloaded = ([pin.Inertia(i) for i in self.model.inertias],
+                              [pin.Inertia(i) for i in self.floating.inertias])
+        for model, saved in zip((self.model, self.floating), self._unloaded):
+            for k, inertia in enumerate(saved):
+                model.inertias[k] = pin.Inertia(inertia)
+        if mass > 0.0:
+            self.add_point_mass(frame, mass, com)
+        else:
+            self.data = self.model.createData()
+            self.floating_data = self.floating.createData()
 
     # ---------------------------------------------------------------- kinematics
     def _sensor_inverse(self) -> pin.SE3:
