@@ -58,17 +58,18 @@ def test_degrade_drops_the_torque_loop_without_a_bump_and_ramps_the_integral_to_
 
 
 def test_limit_cycle_detector_counts_net_saturated_time():
-    a = arm(limit=5.0, saturation_time=0.1)
+    a = arm(limit=5.0, saturation_time=0.1, saturation_fraction=0.4)  # 4 of the last 10 samples
     k = 0
-    for k in range(30):  # saturated 2 of every 3 samples: up 2 periods, down 1
-        _, s = step(a, k, qd=1.0 if k % 3 else 0.0, q=0.0)
+    for k in range(40):  # saturated 1 of every 2 samples
+        _, s = step(a, k, qd=1.0 if k % 2 else 0.0, q=0.0)
         if s.state != RUNNING:
             break
-    assert s.state == DEGRADED and s.trigger == "saturation" and "j1 saturated for 0.100 s" in s.reason
-    assert k == 26  # net m + 2 periods after sample 3m + 2: 10 periods (0.1 s) at m = 8
-    for k2 in range(k + 1, k + 12):  # still saturated on the fallback: stop
+    assert s.state == DEGRADED and s.trigger == "saturation" and "j1 saturated on 4 of the last 10 periods" in s.reason
+    assert k == 7  # samples 1, 3, 5, 7 saturated
+    for k2 in range(k + 1, k + 5):  # steadily saturated on the fallback: 4 samples, stop
         _, s = step(a, k2, qd=1.0)
-    assert s.state == STOPPED and s.trigger == "saturation" and "after: j1 saturated" in s.reason
+        assert s.state == (STOPPED if k2 == k + 4 else DEGRADED)
+    assert s.trigger == "saturation" and "after: j1 saturated" in s.reason
 
 
 def test_stop_holds_the_position_where_it_began_and_zero_mode_ramps_to_zero():

@@ -94,11 +94,12 @@ class PositionStep:
 
     def __init__(self, model, controller: ArmController, trajectory: Trajectory, steps: int,
                  estimator: TorqueEstimator | None, gravity_ff: bool, abort=None,
-                 supervisor: Supervisor | None = None, relayed=None):
+                 supervisor: Supervisor | None = None, relayed=None, plausibility=None):
         self.model, self.controller, self.trajectory = model, controller, trajectory
         self.estimator, self.gravity_ff, self.abort = estimator, gravity_ff, abort
         self.arm = None if supervisor is None else SupervisedArm(controller, supervisor)
         self.relayed = relayed  # relayed(k, sample) -> False: sample k's wrench never reached the estimator
+        self.plausibility = plausibility
         self.states = np.empty(steps, dtype=object)
         n = len(controller.joints)
         self.rec = {k: np.zeros((steps, n)) for k in self.FIELDS}
@@ -116,16 +117,21 @@ class PositionStep:
         est = None
         status = EST_UNUSED
         if self.estimator is not None:
-            if self.relayed is None or self.relayed(k, sample):
-                est = self.estimator.output(self.estimator.update(t_node, sample.position, sample.wrench))
-                used = np.array(self.controller.needs_estimate)
-                status = EST_OK if np.all(np.isfinite(est[used])) else EST_INVALID
-            else:  # the estimator never saw this sample's wrench: no estimate for it
+            used = np.array(self.controller.needs_estimate)
+            if self.relayed is not None and not self.relayed(k, sample):  # the estimator never saw this wrench
                 status = EST_MISSING
+            elif self.plausibility is not None and not self.plausibility.update(
+                    t_node, sample.position, sample.wrench).ok:  # ft_estimator: every effort NaN, not estimated
+                est, status = np.full(len(used), np.nan), EST_INVALID
+            else:
+                est = self.estimator.output(self.estimator.update(t_node, sample.position, sample.wrench))
+                status = EST_OK if np.all(np.isfinite(est[used])) else EST_INVALID
         ff = self.model.gravity_torque(sample.position) if self.gravity_ff else self.zeros
         if self.arm is None:
+            bad = status in (EST_MISSING, EST_INVALID)  # the bare laws: the integral held, as the nodes did
             outs = self.controller.update(sample.position, sample.velocity, sp.position, sp.velocity,
-                                          tau_est=est, tau_ff=ff, tau_ref=sp.torque)
+                                          tau_est=None if bad else est, tau_ff=ff, tau_ref=sp.torque,
+                                          hold_integral=bad)
         else:  # what the joint_controller node does with the sample (its stamp time, its estimate's status)
             if not self.arm.needs_estimate:
                 status = EST_UNUSED
@@ -155,7 +161,7 @@ class PositionStep:
 
 def run(sim, model, controller: ArmController, trajectory: Trajectory, duration: float,
         estimator: TorqueEstimator | None = None, gravity_ff: bool = True, q0=None, abort=None,
-        retare_after: float = 0.0, supervisor: Supervisor | None = None) -> Record:
+        retare_after: float = 0.0, supervisor: Supervisor | None = None, plausibility=None) -> Record:
     """``duration`` s of the position twin from rest at ``q0`` (default: the sim's initial positions).
 
     ``estimator``: the torque estimate of the laws that use one (default :func:`tare_estimator`,
@@ -166,7 +172,10 @@ def run(sim, model, controller: ArmController, trajectory: Trajectory, duration:
     (tuning trials). A ``sim`` that relays the wrench through a fault injector
     (:class:`experiments.fault_campaign.FaultySim`) tells which samples' wrench ft_estimator never gets
     (dropped, re-stamped, or non-finite, which the ft_estimator node drops as malformed): their estimate
-    is missing, as over DDS.
+    is missing, as over DDS. ``plausibility``: HOOK for ft_estimator's wrench plausibility (issue 11
+    item 1; an object with ``update(t, q, wrench) -> result`` whose ``.ok`` is False for an implausible
+    wrench, as the ft_estimator node applies it): such a sample's estimate is all NaN (invalid), and the
+    estimator does not see it.
     """
     cfg = sim.config
     sample = sim.reset(cfg.initial_positions if q0 is None else q0)
@@ -181,6 +190,9 @@ def run(sim, model, controller: ArmController, trajectory: Trajectory, duration:
             return not st.dropped and st.stamp == to_ns(sample.time) and bool(np.all(np.isfinite(st.wrench)))
     if supervisor is not None:
         supervisor.reset(0.0)
-    step = PositionStep(model, controller, trajectory, steps, estimator, gravity_ff, abort, supervisor, relayed)
+    if plausibility is not None:
+        plausibility.reset()
+    step = PositionStep(model, controller, trajectory, steps, estimator, gravity_ff, abort, supervisor, relayed,
+                        plausibility)
     _, answered = closed_loop(sim, sample, step, steps)
     return step.record(answered)

@@ -88,9 +88,11 @@ def supervisor_params() -> list[Param]:
         Param("supervisor.max_sample_age", d.max_sample_age, "a sample older than this (the newest sample's stamp "
               "minus its own: realtime mode) is never commanded and stops the loop; 0 = off", 0.0, 3600.0,
               unit="s"),
-        Param("supervisor.saturation_time", d.saturation_time, "net time a joint's command sits at its effort "
-              "limit (up while saturated, down while not) before the saturation / limit-cycle fault", 0.0, 3600.0,
-              unit="s"),
+        Param("supervisor.saturation_time", d.saturation_time, "window of the limit-cycle detector: a joint "
+              "whose command is at its effort limit on saturation_fraction of the samples of this window is "
+              "the saturation fault", 1e-4, 3600.0, unit="s"),
+        Param("supervisor.saturation_fraction", d.saturation_fraction, "fraction of the window's samples at the "
+              "effort limit that makes the saturation fault", 1e-3, 1.0),
         Param("supervisor.tracking_limit", d.tracking_limit, "|desired - measured| position of any joint above this is the "
               "tracking fault (0 = off)", 0.0, 1e3, unit="rad"),
         Param("supervisor.limit_margin", d.limit_margin, "a joint within this of a URDF position limit is the joint-limit "
@@ -122,6 +124,7 @@ def supervisor_config(values: dict, period: float | None = None) -> sv.Superviso
         estimate_periods=int(values["supervisor.estimate_periods"]),
         max_sample_age=float(values["supervisor.max_sample_age"]),
         saturation_time=float(values["supervisor.saturation_time"]),
+        saturation_fraction=float(values["supervisor.saturation_fraction"]),
         tracking_limit=float(values["supervisor.tracking_limit"]) or math.inf,
         limit_margin=float(values["supervisor.limit_margin"]),
         on_estimate=values["supervisor.on_estimate"], on_saturation=values["supervisor.on_saturation"],

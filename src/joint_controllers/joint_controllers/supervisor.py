@@ -36,10 +36,13 @@ trigger            condition                                                    
 ``stale_sample``   the sample answered is older than ``max_sample_age`` s (realtime:      stop
                    newer samples have arrived while it waited). Reason:
                    ``"sample answered 0.213 s old > max_sample_age 0.1 s"``.
-``saturation``     a joint's command at its effort limit for a net ``saturation_time``    degrade,
-                   s (the limit-cycle detector: the timer counts up while saturated       stop when
-                   and down while not, so a bang-bang cycle between the limits           degraded
-                   accumulates). Reason: ``"{j} saturated for 0.300 s (limit cycle?)"``.
+``saturation``     a joint's command at its effort limit on at least a fraction           degrade,
+                   ``saturation_fraction`` of the samples of the last                    stop when
+                   ``saturation_time`` s (the limit-cycle detector: a bang-bang cycle    degraded
+                   between the limits is saturated on about half its samples, so it is
+                   caught within ``saturation_time``; a steady saturation after
+                   fraction·time s). Reason: ``"{j} saturated on 17 of the last 50
+                   periods (limit cycle?)"``.
 ``tracking``       a joint's |θ_d − θ| above ``tracking_limit`` rad. Reason:             stop
                    ``"{j} tracking error 0.61 rad > 0.5 rad"``.
 ``joint_limit``    a joint within ``limit_margin`` rad of a URDF position limit.         stop
@@ -101,7 +104,8 @@ class SupervisorConfig:
     period: float = 0.008  # s, the control period
     estimate_periods: int = 2  # consecutive samples without a usable estimate -> estimate fault
     max_sample_age: float = 0.1  # s; 0 = off
-    saturation_time: float = 0.3  # s, net time at the effort limit -> saturation fault
+    saturation_time: float = 0.4  # s, the window of the limit-cycle detector
+    saturation_fraction: float = 1.0 / 3.0  # of its samples at the effort limit -> saturation fault
     tracking_limit: float | tuple[float, ...] = 0.5  # rad, |θ_d − θ|
     limit_margin: float | tuple[float, ...] = 0.01  # rad from a URDF position limit
     on_estimate: str = "degrade"
@@ -124,6 +128,8 @@ class SupervisorConfig:
             raise ValueError(f"supervisor period = {self.period} s must be > 0")
         if int(self.estimate_periods) < 1:
             raise ValueError(f"supervisor.estimate_periods = {self.estimate_periods} must be >= 1")
+        if not 0.0 < self.saturation_fraction <= 1.0:
+            raise ValueError(f"supervisor.saturation_fraction = {self.saturation_fraction} must be in (0, 1]")
         for key in ("max_sample_age", "saturation_time", "transfer_time", "zero_after", "rearm_window"):
             v = getattr(self, key)
             if math.isnan(v) or v < 0:
@@ -185,7 +191,8 @@ class Supervisor:
         self.changed = True  # the status changed since the node last published it
         self._bad = 0  # consecutive samples without a usable estimate
         self._bad_since: float | None = None
-        self._sat = np.zeros(len(self.names))
+        self._sat: np.ndarray | None = None  # (window, joints) bool ring of the last samples' saturation
+        self._sat_i = 0
         self._plausible_since: float | None = None
         self.detections: list[tuple[float, str, str]] = []  # (t, trigger, state entered), every transition
 
@@ -204,7 +211,7 @@ class Supervisor:
             return
         keep = f"; after: {s.reason}" if s.state == DEGRADED else ""
         self.status = SupervisorStatus(target, ERROR, reason + keep, trigger, t, s.faults + 1)
-        self._sat[:] = 0.0
+        self._sat = None
         self._plausible_since = None
         self.changed = True
         self.detections.append((t, trigger, target))
@@ -283,12 +290,17 @@ class Supervisor:
         """:meth:`after` on arrays: per joint whether its command is at its limit and its position error (rad)."""
         c = self.config
         sat = np.asarray(saturated, dtype=bool)
-        self._sat = np.where(sat, self._sat + c.period, np.maximum(self._sat - c.period, 0.0))
-        over = self._sat >= c.saturation_time - 1e-9 * c.period
-        if np.any(over):
+        window = max(1, int(round(c.saturation_time / c.period)))
+        if self._sat is None or self._sat.shape != (window, sat.size):
+            self._sat, self._sat_i = np.zeros((window, sat.size), dtype=bool), 0
+        self._sat[self._sat_i] = sat
+        self._sat_i = (self._sat_i + 1) % window
+        count = self._sat.sum(axis=0)
+        over = count >= c.saturation_fraction * window - 1e-9
+        if np.any(over) and np.any(sat):
             i = int(np.flatnonzero(over)[0])
-            self._fault(t, "saturation", c.on_saturation, f"{self._name(i)} saturated for {self._sat[i]:.3f} s "
-                        "(limit cycle?)")
+            self._fault(t, "saturation", c.on_saturation, f"{self._name(i)} saturated on {count[i]} of the last "
+                        f"{window} periods (limit cycle?)")
         lim = np.broadcast_to(np.asarray(c.tracking_limit, float), sat.shape)
         err = np.abs(np.asarray(error, dtype=float))
         bad = err > lim
