@@ -93,7 +93,7 @@ def supervisor_params() -> list[Param]:
               "the saturation fault", 1e-4, 3600.0, unit="s"),
         Param("supervisor.saturation_fraction", d.saturation_fraction, "fraction of the window's samples at the "
               "effort limit that makes the saturation fault", 1e-3, 1.0),
-        Param("supervisor.tracking_limit", d.tracking_limit, "|desired - measured| position of any joint above this is the "
+        Param("supervisor.tracking_limit", 0.0, "|desired - measured| position of any joint above this is the "
               "tracking fault (0 = off)", 0.0, 1e3, unit="rad"),
         Param("supervisor.limit_margin", d.limit_margin, "a joint within this of a URDF position limit is the joint-limit "
               "fault (0 = off)", 0.0, 10.0, unit="rad"),

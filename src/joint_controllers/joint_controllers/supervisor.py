@@ -43,8 +43,9 @@ trigger            condition                                                    
                    caught within ``saturation_time``; a steady saturation after
                    fraction·time s). Reason: ``"{j} saturated on 17 of the last 50
                    periods (limit cycle?)"``.
-``tracking``       a joint's |θ_d − θ| above ``tracking_limit`` rad. Reason:             stop
-                   ``"{j} tracking error 0.61 rad > 0.5 rad"``.
+``tracking``       a joint's |θ_d − θ| above ``tracking_limit`` rad (off by default: the  stop
+                   bound is the task's; the Titan's payload take-up alone sags a joint
+                   by more than 0.5 rad). Reason: ``"{j} tracking error 0.61 rad > 0.5 rad"``.
 ``joint_limit``    a joint within ``limit_margin`` rad of a URDF position limit.         stop
                    Reason: ``"{j} at 2.61 rad, within 0.01 rad of its limit 2.62"``.
 ``emergency_stop`` :meth:`Supervisor.emergency_stop` (the node's ``~/emergency_stop``).   stop
@@ -106,7 +107,7 @@ class SupervisorConfig:
     max_sample_age: float = 0.1  # s; 0 = off
     saturation_time: float = 0.4  # s, the window of the limit-cycle detector
     saturation_fraction: float = 1.0 / 3.0  # of its samples at the effort limit -> saturation fault
-    tracking_limit: float | tuple[float, ...] = 0.5  # rad, |θ_d − θ|
+    tracking_limit: float | tuple[float, ...] = math.inf  # rad, |θ_d − θ|; off by default: a bound is the task's
     limit_margin: float | tuple[float, ...] = 0.01  # rad from a URDF position limit
     on_estimate: str = "degrade"
     on_saturation: str = "degrade"
