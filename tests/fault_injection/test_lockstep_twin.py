@@ -43,7 +43,7 @@ def _twin(plan, scenario: Path, steps: int) -> np.ndarray:
     from experiments.fault_campaign import FaultySim
     from experiments.plan import write_params
     from fault_injection import FaultInjector, load_scenario
-    from joint_controllers.config import joint_configs, offline_values, trajectory_spec
+    from joint_controllers.config import joint_configs, offline_values, supervisor, trajectory_spec
     from joint_controllers.laws import ArmController
     from joint_controllers.trajectories import build
 
@@ -54,7 +54,8 @@ def _twin(plan, scenario: Path, steps: int) -> np.ndarray:
     sim = FaultySim(ArmSimulator(cfg), FaultInjector(load_scenario(scenario)))
     traj = build(trajectory_spec(values), sim.sim.reset(cfg.initial_positions).position, model.joint_names, model)
     rec = twin.run(sim, model, ArmController(joint_configs(values, model)), traj, steps * cfg.control_period,
-                   gravity_ff=bool(values["gravity_feedforward"]))
+                   gravity_ff=bool(values["gravity_feedforward"]), supervisor=supervisor(values, model))
+    print(f"\ntwin: the supervisor's transitions {rec.detections}")
     assert not any(s.dropped for s in sim.steps) and any(s.active for s in sim.steps)
     return rec.command, rec.saturated
 
