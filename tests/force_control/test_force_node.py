@@ -302,3 +302,40 @@ def test_node_a_missing_estimate_times_out_and_time_going_back_restarts_the_tare
     rig.est(0, [0.0] * 5)
     assert rig.answered(3, timeout=60.0)
     assert dict(zip(STATE_FIELDS, rig.states[2].data))["phase"] == 0.0, "a new tare"
+
+
+def test_session_supervisor_invalid_estimate_holds_the_task_joint_and_latches(bench):
+    """Every effort NaN from sample 0.3 s of the force task on (ft_estimator's invalid mark): the force law is not
+    stepped on them, the second one takes the force task off (degraded, reason and stamp), the task joint is held
+    where that began, and good estimates later do not clear it; ~/rearm's Supervisor.rearm does."""
+    from ft_estimator.torque_map import torque_map
+    from joint_controllers.supervisor import EST_INVALID, EST_OK
+
+    law = "pole"
+    cfg = fc.session_config(bench_values(bench, law), bench.model, bench.q0)
+    assert cfg.supervisor is not None and cfg.supervisor.estimate_periods == 2
+    session = ForceSession(bench.model, cfg)
+    s = bench.sim.reset(bench.q0)
+    w0 = s.wrench.copy()
+    pre, T = session.tare_samples, cfg.period
+    bad = range(pre + int(0.3 / T), pre + int(0.4 / T))
+    outs, q_at = [], None
+    for k in range(pre + int(0.8 / T)):
+        tau = torque_map(bench.model, s.position) @ (s.wrench - w0)
+        inputs = EST_INVALID if k in bad else EST_OK
+        out = session.step(s.position, s.velocity, s.wrench, np.full(5, np.nan) if k in bad else tau, inputs,
+                           now=k * T)
+        if k == bad[0] + 1:
+            q_at = s.position.copy()
+        outs.append(out)
+        assert np.all(np.isfinite(out.command))
+        s = bench.sim.advance(out.command)
+    first, second = outs[bad[0]], outs[bad[0] + 1]
+    assert first.safety == "running" and second.safety == "degraded"
+    st = session.guard.status
+    assert st.trigger == "estimate" and "estimate invalid for 2 periods" in st.reason
+    assert st.since == pytest.approx((bad[0] + 1) * T)
+    assert all(o.safety == "degraded" and o.stopped for o in outs[bad[0] + 1:]), "latched"
+    assert not session.needs_inputs, "the node no longer waits for wrench and estimate"
+    assert abs(s.position[0] - q_at[0]) < 1e-3, "the task joint held where the fault was found"
+    assert session.guard.rearm(1.0)[0] and session.needs_inputs
