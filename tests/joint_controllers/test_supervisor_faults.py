@@ -19,6 +19,10 @@ fault from 0.5 s. Stated bounds for this task:
   tracking bound (``supervisor.tracking_limit``, off by default): 0.1 deg here (9x the fault-free maximum
   error 0.011 deg). Without it the torque loop goes on after these faults in a sustained oscillation below the
   effort limit (about 12x its fault-free RMS, README "Controller safety supervisor").
+
+And the Titan II joint 3 torque loop with the PD outer loop (titan-triangle-1.5's torque_pd): a dropout
+caught within 3 periods, degraded; the offset does not latch anything; a fault adds at most 0.5 deg to the
+fault-free run's largest error of any joint (2.4-2.6 deg, at the start of the motion).
 """
 from __future__ import annotations
 
@@ -190,3 +194,52 @@ def test_an_out_of_range_wrench_is_detected_within_3_periods():
     fault = {"class": "out_of_range", "onset": ONSET, "duration": 1.0, "axis": "torque.z", "size": 1e6}
     rec, steps, T, _ = run([fault], ONSET + 1.5)
     assert rec.detections and rec.detections[0][0] - rec.t[onset_index(steps)] <= 3 * T + 1e-9
+
+
+TITAN = ("titan-triangle-1.5", "torque_pd")
+TITAN_MARGIN = math.radians(0.5)  # what a fault may add to the fault-free run's largest error (2.3 deg: the start)
+
+
+@pytest.fixture(scope="module")
+def titan_free():
+    rec, _, _, _ = run([], ONSET + 1.0 + AFTER, name=TITAN[0], controller=TITAN[1])
+    assert not rec.detections, f"no false stop: {rec.detections}"
+    return rec
+
+
+def free_excursion(free, n: int) -> float:
+    return float(np.max(np.abs(free.qd[:n] - free.q_true[:n])))
+
+
+def test_titan_torque_pd_dropout_degrades_within_3_periods(titan_free):
+    """The Titan II joint 3 base-sensor torque loop with the PD outer loop (titan-triangle-1.5's torque_pd): a
+    0.5 s wrench dropout is caught one period in, the loop goes on degraded on its PD outer loop."""
+    fault = {"class": "dropout", "onset": ONSET, "duration": 0.5}
+    end = ONSET + 0.5
+    rec, steps, T, limits = run([fault], end + 1.0, name=TITAN[0], controller=TITAN[1])
+    (t_det, trigger, state), *_ = rec.detections
+    latency = int(round((t_det - rec.t[onset_index(steps)]) / T))
+    base = free_excursion(titan_free, rec.t.size)
+    print(f"\ntitan dropout: detected {latency} periods after onset ({trigger} -> {state}), excursion "
+          f"{math.degrees(excursion(rec)):.3f} deg (fault-free {math.degrees(base):.3f})")
+    assert trigger == "estimate" and state == "degraded" and 0 <= latency <= 3 and rec.state[-1] == "degraded"
+    assert longest_at_limit(rec, limits, end) <= 0.2
+    assert excursion(rec) <= base + TITAN_MARGIN
+
+
+def test_titan_torque_pd_offset_comes_back(titan_free):
+    """+50 N·m on Mz for 1 s (joint 3's axis is horizontal: a plausible-looking fault it barely sees): 2 s after
+    it ends the error RMS is within 2x the fault-free run's, with the default supervisor (no tracking bound)."""
+    fault = {"class": "offset", "onset": ONSET, "duration": 1.0, "axis": "torque.z", "size": 50.0}
+    end = ONSET + 1.0
+    rec, _, T, limits = run([fault], end + AFTER, name=TITAN[0], controller=TITAN[1])
+    t = rec.t - rec.t[0]
+    late = t >= end + 2.0
+    rms = float(np.sqrt(np.mean(rec.error[late, 2] ** 2)))
+    rms0 = float(np.sqrt(np.mean(titan_free.error[late, 2] ** 2)))
+    base = free_excursion(titan_free, rec.t.size)
+    print(f"\ntitan offset: final {rec.state[-1]} {rec.detections}, late RMS {rms / rms0:.2f}x fault-free, "
+          f"excursion {math.degrees(excursion(rec)):.3f} deg (fault-free {math.degrees(base):.3f})")
+    assert rms <= 2 * rms0 or (rec.state[-1] == "stopped" and rec.detections)
+    assert longest_at_limit(rec, limits, end) <= 0.2
+    assert excursion(rec) <= base + TITAN_MARGIN
