@@ -290,6 +290,8 @@ class ForceControllerNode(Node):
             try:
                 self.session = ForceSession(self.model, fc.session_config(values, self.model, q,
                                                                           self._rule(values, q_hold)))
+                if self.idle_guard.state != RUNNING and self.session.guard is not None:  # a stop before the start
+                    self.session.guard.status = self.idle_guard.status
             except ValueError as err:  # e.g. no task direction at this configuration
                 self.get_logger().error(f"force task cannot start ({err}); sending gravity feed-forward only")
                 self._publish(stamp, self.model.gravity_torque(q), None, q, est)
