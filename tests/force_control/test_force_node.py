@@ -339,3 +339,50 @@ def test_session_supervisor_invalid_estimate_holds_the_task_joint_and_latches(be
     assert not session.needs_inputs, "the node no longer waits for wrench and estimate"
     assert abs(s.position[0] - q_at[0]) < 1e-3, "the task joint held where the fault was found"
     assert session.guard.rearm(1.0)[0] and session.needs_inputs
+
+
+@pytest.mark.parametrize("rig", [{"tare_time": 0.016, "estimate_timeout": 0.0, "law": "integral",
+                                  "gains.k_int": 50.0, "hold.at_first_sample": False, "hold.positions": Q0,
+                                  "safety.enabled": False, "force.step.time": 0.0}], indirect=True)
+def test_node_supervisor_nan_estimates_emergency_stop_rearm_and_safety_state(rig):
+    from diagnostic_msgs.msg import DiagnosticStatus
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from std_srvs.srv import Trigger
+
+    def call(name):
+        cli = rig.probe.create_client(Trigger, f"/force_controller/{name}")
+        assert cli.wait_for_service(timeout_sec=5.0)
+        fut = cli.call_async(Trigger.Request())
+        assert rig.spin_until(fut.done)
+        return fut.result()
+
+    states = []
+    rig.probe.create_subscription(DiagnosticStatus, "/force_controller/safety_state", states.append, QoSProfile(
+        depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    value = lambda key: {kv.key: kv.value for kv in states[-1].values}[key] if states else None  # noqa: E731
+    for k in range(3):  # tare (2 samples) and the first force sample
+        rig.js(k, Q0)
+        rig.wrench(k, np.zeros(6))
+        rig.est(k, [0.0] * 5)
+        assert rig.answered(k + 1, timeout=60.0)
+    assert rig.spin_until(lambda: value("state") == "running")
+    for k in (3, 4):  # every effort NaN: answered (not dropped), the force law not stepped on them
+        rig.js(k, Q0)
+        rig.wrench(k, np.zeros(6))
+        rig.est(k, [math.nan] * 5)
+        assert rig.answered(k + 1)
+    assert rig.node.dropped == 0 and all(np.all(np.isfinite(c.data)) for c in rig.cmds)
+    assert rig.spin_until(lambda: value("state") == "degraded")
+    assert value("trigger") == "estimate" and states[-1].level == b"\x02" and value("since") == "0.032000"
+    rig.js(5, Q0)  # the force task is off: answered without its wrench and estimate
+    assert rig.answered(6)
+    assert call("emergency_stop").success
+    assert rig.spin_until(lambda: value("state") == "stopped")
+    res = call("rearm")
+    assert res.success and "new tare" in res.message
+    assert rig.spin_until(lambda: value("state") == "running")
+    rig.js(6, Q0)
+    rig.wrench(6, np.zeros(6))
+    rig.est(6, [0.0] * 5)
+    assert rig.answered(7)
+    assert dict(zip(STATE_FIELDS, rig.states[6].data))["phase"] == 0.0, "re-armed: a new tare"
