@@ -350,6 +350,42 @@ def _write(doc: dict, exp, name: str, robot: str | None, seed: int, started: flo
     return run_dir
 
 
+FAULT_CAMPAIGN = "fault-campaign"
+
+
+def run_fault_campaign(args: argparse.Namespace) -> int:
+    """``basesense experiment fault-campaign``: :func:`experiments.fault_campaign.campaign` into
+    ``runs/fault-campaign-<stamp>/`` (offline, lockstep; seconds per scenario)."""
+    from experiments import fault_campaign as fc
+    from fault_injection import FAULT_CLASSES
+
+    for value, known, what in ((args.rig or [], fc.RIGS, "rig"), (args.fault or [], FAULT_CLASSES, "fault class")):
+        bad = [v for v in value if v not in known]
+        if bad:
+            raise CommandError(f"unknown {what} {bad}; the {what}es are: {', '.join(known)}" if what.endswith("s")
+                               else f"unknown {what} {bad}; the {what}s are: {', '.join(known)}")
+    if args.controller or args.robot:
+        raise CommandError(f"{FAULT_CAMPAIGN} takes --rig (one of {', '.join(fc.RIGS)}), not --controller/--robot")
+    duration = fc.DURATION if args.duration is None else args.duration
+    if not duration > fc.ONSET:
+        raise CommandError(f"--duration must be > {fc.ONSET:g} s (the faults start then), got {duration}")
+    stamp = datetime.now(timezone.utc).strftime("%Y%m%d-%H%M%S")
+    run_dir = (Path(args.out) if args.out else config_root() / "runs") / f"{FAULT_CAMPAIGN}-{stamp}"
+
+    def show(doc):
+        m = doc["measures"]
+        print(f"[{FAULT_CAMPAIGN}] {doc['rig']:16s} {doc['fault_class']:16s} detect {m['detection']['value']} T, "
+              f"final {m['final_state']['value']}, {'UNSAFE: ' + '; '.join(doc['verdict']['unsafe']) if doc['verdict']['unsafe'] else 'safe'}",
+              file=sys.stderr)
+
+    summary = fc.campaign(run_dir, args.rig, args.fault, duration, args.seed, progress=show,
+                          supervised=not args.unsupervised)
+    print((run_dir / "summary.md").read_text())
+    print(f"[{FAULT_CAMPAIGN}] {summary['unsafe_outcomes']} unsafe of {len(summary['scenarios'])}; "
+          f"results: {run_dir}", file=sys.stderr)
+    return 0
+
+
 def _cli(args: argparse.Namespace) -> int:
     from experiments.catalog import CATALOG
 
@@ -359,11 +395,17 @@ def _cli(args: argparse.Namespace) -> int:
         for name, exp in CATALOG.items():
             print(f"{name:24s} {exp.description}")
         print(f"{contact_experiment.NAME:24s} {contact_experiment.DESCRIPTION} (offline twin)")
+        print(f"{FAULT_CAMPAIGN:24s} every fault class of fault_injection on the PUMA torque loop, the Titan "
+              "torque_pd loop and force control in contact (offline lockstep twins)")
         return 0
     if args.name == contact_experiment.NAME:  # offline (no DDS graph): the contact-sensing twin
         run_dir = contact_experiment.run(Path(args.out) if args.out else config_root() / "runs", seed=args.seed)
         print(f"[experiment] results: {run_dir / 'results.json'}", file=sys.stderr)
         return 0
+    if args.name == FAULT_CAMPAIGN:
+        return run_fault_campaign(args)
+    if args.rig or args.fault or args.unsupervised:
+        raise CommandError(f"--rig, --fault and --unsupervised are options of {FAULT_CAMPAIGN} only")
     previous = {s: signal.signal(s, lambda *_: STOP.set()) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         run_experiment(args.name, args.robot, args.controller, args.seed, Path(args.out) if args.out else None,
@@ -386,4 +428,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--out", help="parent folder of the run folder (default runs/)")
     p.add_argument("--duration", type=float, help="sim seconds per controller (default: the experiment's; "
                    "shorter runs are for quick checks, not for comparing with the thesis)")
+    p.add_argument("--rig", action="append", help="fault-campaign: only this rig (repeatable)")
+    p.add_argument("--fault", action="append", help="fault-campaign: only this fault class (repeatable)")
+    p.add_argument("--unsupervised", action="store_true", help="fault-campaign: joint_controller's safety "
+                   "supervisor off (the loops as they were before it, for comparison)")
     p.set_defaults(func=_cli)
