@@ -24,6 +24,8 @@ import numpy as np
 import pinocchio as pin
 
 from arm_description.chain import Chain
+from basesense_io import InputError
+from basesense_io.urdf import parse_urdf, read_urdf
 
 SENSOR_FRAME = "base_ft_sensor"
 
@@ -86,13 +88,16 @@ class ArmModel:
         self.source = source
         self.urdf_xml = urdf_xml
         self.sensor_frame = sensor_frame
-        root = ET.fromstring(urdf_xml)
+        root = parse_urdf(urdf_xml, source)
         link_names = {link.get("name") for link in root.findall("link")}
         if sensor_frame not in link_names:
             raise ValueError(
                 f"sensor frame '{sensor_frame}' is not a link of {source}; links: {sorted(link_names)}"
             )
-        self.model = pin.buildModelFromXML(urdf_xml)
+        try:
+            self.model = pin.buildModelFromXML(urdf_xml)
+        except (RuntimeError, ValueError) as err:  # pinocchio's URDF parser: a URDF it cannot build
+            raise InputError(source, "", f"not a URDF pinocchio can build ({err})") from None
         self.data = self.model.createData()
         self._sensor_id = self.model.getFrameId(sensor_frame)
         above = ET.tostring(_strip_below(root, sensor_frame), encoding="unicode")
@@ -105,11 +110,13 @@ class ArmModel:
 
     @classmethod
     def from_urdf(cls, path: str | Path, sensor_frame: str = SENSOR_FRAME) -> "ArmModel":
-        """The model of the URDF file ``path`` (FileNotFoundError if there is none)."""
+        """The model of the URDF file ``path`` (FileNotFoundError if there is none; an
+        :class:`basesense_io.InputError` if it is not a URDF: not text, not well-formed XML, ...)."""
         path = Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"URDF file not found: {path}")
-        return cls(path.read_text(), sensor_frame, source=str(path))
+        text, _ = read_urdf(path)
+        return cls(text, sensor_frame, source=str(path))
 
     # ----------------------------------------------------------------- structure
     def _joint_infos(self, root: ET.Element) -> list[JointInfo]:
@@ -175,6 +182,29 @@ class ArmModel:
         self.data = self.model.createData()
         self.floating_data = self.floating.createData()
 
+    def set_payload(self, mass: float, com=(0.0, 0.0, 0.0), frame: str = "tool0") -> None:
+        """The load held by the body carrying ``frame`` as a point mass ``mass`` (kg) at ``com`` (m,
+        ``frame`` axes), in both models; it replaces the previous call's load (0 kg: none). The
+        inertias before the first call are kept, so identified parameters must be applied before it."""
+        if not (np.isfinite(mass) and mass >= 0.0):
+            raise ValueError(f"payload mass must be a finite value >= 0 kg, got {mass}")
+        com = np.asarray(com, dtype=float).reshape(3)
+        if not np.all(np.isfinite(com)):
+            raise ValueError(f"payload com must be three finite values (m), got {com.tolist()}")
+        if not self.model.existFrame(frame):
+            raise ValueError(f"payload frame '{frame}' is not a frame of {self.source}")
+        if getattr(self, "_unloaded", None) is None:
+            self._unloaded = ([pin.Inertia(i) for i in self.model.inertias],
+                              [pin.Inertia(i) for i in self.floating.inertias])
+        for model, saved in zip((self.model, self.floating), self._unloaded):
+            for k, inertia in enumerate(saved):
+                model.inertias[k] = pin.Inertia(inertia)
+        if mass > 0.0:
+            self.add_point_mass(frame, mass, com)
+        else:
+            self.data = self.model.createData()
+            self.floating_data = self.floating.createData()
+
     # ---------------------------------------------------------------- kinematics
     def _sensor_inverse(self) -> pin.SE3:
         # valid after any forward kinematics of self.data (the sensor does not move with q)
@@ -191,6 +221,16 @@ class ArmModel:
             origins.append(sMj.translation.copy())
             axes.append(sMj.rotation @ axis_local)
         return np.array(origins), np.array(axes)
+
+    def body_placements(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rotations (n, 3, 3) and origins (n, 3) of every moving body's frame (the frame of its joint,
+        as in ``joint_frames``) in the sensor frame, for one configuration (Pinocchio; N at once:
+        ``body_placements_batch``)."""
+        pin.forwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
+        pin.updateFramePlacements(self.model, self.data)
+        s_inv = self._sensor_inverse()
+        placements = [s_inv * self.data.oMi[jid] for jid in range(1, self.model.njoints)]
+        return np.array([X.rotation for X in placements]), np.array([X.translation for X in placements])
 
     def _joint_axis(self, jid: int) -> np.ndarray:
         """Unit axis of revolute joint ``jid`` in its own frame (the angular part of its motion subspace)."""
@@ -299,6 +339,50 @@ class ArmModel:
                 fext[jid] += oMj.actInv(f_world)
         tau = pin.rnea(model, data, qf, vf, af) if fext is None else pin.rnea(model, data, qf, vf, af, fext)
         return -np.asarray(tau[:6]).copy()
+
+    def base_wrench_affine(self, q, v=None) -> tuple[np.ndarray, np.ndarray]:
+        """The base wrench as an affine function of the transmitted joint torques at (q, v): (c, K) with
+
+            base_wrench(q, v, a(tau)) = c - K tau,   a(tau) = M(q)^-1 (tau - C(q, v) v - g(q)),
+
+        c (6,) and K (6, n) about the sensor centre, sensor axes (v = None: at rest). From the free-flyer
+        model rooted at the sensor (base at rest): its joint-space inertia couples the base and the joints,
+        base wrench = -(M_bj a + h_b), and the joints obey M a + h_j = tau, so K = M_bj M^-1 and
+        c = K h_j - h_b. With |tau_i| bounded (effort limits) this bounds what the arm's own motion can
+        put on the sensor (ft_estimator.plausibility).
+        """
+        n = self.model.nq
+        model, data = self.floating, self.floating_data
+        qf = np.concatenate([[0, 0, 0, 0, 0, 0, 1.0], np.asarray(q, dtype=float)])
+        vf = np.zeros(6 + n) if v is None else np.concatenate([np.zeros(6), np.asarray(v, dtype=float)])
+        M = pin.crba(model, data, qf)  # upper triangle filled
+        h = pin.nonLinearEffects(model, data, qf, vf)
+        Mjj = np.triu(M[6:, 6:]) + np.triu(M[6:, 6:], 1).T
+        K = np.linalg.solve(Mjj, np.asarray(M[:6, 6:]).T).T  # M_bj M_jj^-1 (M_jj symmetric)
+        return K @ h[6:] - h[:6], K
+
+    def reach(self) -> float:
+        """m, an upper bound of the distance from the sensor centre of any point of the arm's frames and
+        centres of mass, in every configuration: the distance to joint 1's origin plus, body by body, the
+        largest distance of that body's frames, centre of mass and next joint from its joint's origin
+        (these are constant for a chain of revolute joints)."""
+        model, data = self.model, self.data
+        q0 = pin.neutral(model)
+        pin.forwardKinematics(model, data, q0)
+        pin.updateFramePlacements(model, data)
+        origins = [data.oMi[j].translation for j in range(model.njoints)]
+        extent = [0.0] * model.njoints  # per joint: its body's largest extent from its origin
+        for j in range(1, model.njoints):
+            extent[j] = float(np.linalg.norm(model.inertias[j].lever))
+            if j + 1 < model.njoints:
+                extent[j] = max(extent[j], float(np.linalg.norm(origins[j + 1] - origins[j])))
+        for f in model.frames:
+            j = f.parentJoint
+            if j > 0:
+                extent[j] = max(extent[j], float(np.linalg.norm(data.oMf[model.getFrameId(f.name)].translation
+                                                                 - origins[j])))
+        s = data.oMf[self._sensor_id].translation
+        return float(np.linalg.norm(origins[1] - s) + sum(extent[1:]))
 
     # ------------------------------------------------- per-body loads (ft_estimator)
     def body_loads(self, q, v=None, a=None) -> np.ndarray:

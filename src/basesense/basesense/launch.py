@@ -1,7 +1,7 @@
 """``basesense launch <graph.yaml>``: start a graph of nodes, one process each (or, for the nodes of
 a ``process:`` group or with ``--compose``, several in one: :mod:`basesense.compose`); stop it cleanly.
 
-The graph file format is described in :mod:`basesense.graph`.
+The graph file format is described in :mod:`basesense.graph` (repeated at the end of this help).
 
 What happens:
 
@@ -54,7 +54,7 @@ from typing import TextIO
 
 import yaml
 
-from .graph import Graph, NodeSpec
+from .graph import Graph, NodeSpec, graph_format, missing_params_file
 from .ros_env import (CommandError, DomainReservation, RosSession, reserve_domain_id,
                       ros_child_env)
 
@@ -235,6 +235,14 @@ class NodeProcess:
     def join_output(self, timeout: float = 2.0) -> None:
         self._pump.join(timeout)
 
+    def last_errors(self, lines: int = 3) -> list[str]:
+        """The last ``[ERROR]``/``[FATAL]`` lines of the log (what the node said it died of)."""
+        try:
+            text = self.log_path.read_text(errors="replace")
+        except OSError:
+            return []
+        return [line for line in text.splitlines() if "[ERROR]" in line or "[FATAL]" in line][-lines:]
+
     def log_tail(self, lines: int = 15) -> str:
         try:
             return "\n".join(self.log_path.read_text(errors="replace").splitlines()[-lines:])
@@ -302,6 +310,9 @@ class LaunchedGraph:
     def start(self) -> LaunchedGraph:
         # Resolve every executable before starting anything: a typo fails fast, nothing to stop.
         groups = self.graph.processes(self.compose)
+        for node in self.graph.nodes:  # a file gone since the graph was read: rclpy's traceback otherwise
+            for path in node.params_files:
+                missing_params_file(path, f"node {node.full_name!r}")
         commands = {g: members[0].command() if len(members) == 1 else compose_command(members)
                     for g, members in groups.items()}
         self._reservation = reserve_domain_id(self._requested_domain)
@@ -473,8 +484,10 @@ def launch(args: argparse.Namespace) -> int:
             signal.signal(s, handler)
     launched._say("stopped: " + ", ".join(f"{n} {describe_exit(c)}" for n, c in codes.items()))
     if dead is not None and dead.returncode != 0:
+        dead.join_output()
+        said = "".join(f"\n  {line}" for line in dead.last_errors())
         raise LaunchError(f"{dead.label} failed "
-                          f"({describe_exit(dead.returncode)}); log: {dead.log_path}",
+                          f"({describe_exit(dead.returncode)}); log: {dead.log_path}{said}",
                           dead.name, dead.returncode)
     return 0
 
@@ -482,7 +495,8 @@ def launch(args: argparse.Namespace) -> int:
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
         "launch", help="start a graph of nodes from a YAML file (like ros2 launch)",
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        description=__doc__ + "\nThe graph file (basesense.graph)\n--------------------------------\n\n"
+        + graph_format(), formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("graph", help="graph file (YAML; see basesense.graph)")
     parser.add_argument("--run-dir", help="folder for logs (default runs/launch-<stamp>/)")
     parser.add_argument("--domain-id", type=int, default=None,

@@ -9,7 +9,17 @@ wrench's stamp). A lockstep controller can therefore wait for the estimate of ea
 one run of the clock a stamp is never published twice (after a clock jump backwards, e.g. a
 simulator reset, the filter and the tare restart and stamps may repeat).
 
-``diagnostics`` (diagnostic_msgs/DiagnosticArray, 1 Hz): mode, pairs made, unpaired drops,
+Plausibility (:mod:`ft_estimator.plausibility`, parameters ``plausibility.*``): every paired
+wrench is checked (sensor range, rate of change, the arm model's envelope, the joint torques
+against the effort limits) before it reaches the estimator. An implausible sample is still
+answered, for its stamp, with an ``estimated_joint_torque`` whose efforts are ALL NaN (positions =
+the joint positions used): a subscriber sees the estimate is invalid, a lockstep controller still
+gets one answer per sample. The reading is not fed to the estimator (its filter and tare never see
+it), and ``diagnostics`` go to ERROR at once, naming the check (keys ``check``, ``axis``, ``value``,
+``limit``, ``invalid_samples``); they return to OK only when the wrench has been plausible for
+``plausibility.window`` s of stamp time (``plausible_for`` counts it).
+
+``diagnostics`` (diagnostic_msgs/DiagnosticArray, 1 Hz and at each plausibility change): mode, pairs made, unpaired drops,
 malformed messages, duplicates, stale messages, clock resets. A malformed message (missing joints,
 NaN/Inf, wrong array lengths, wrong frame) is dropped with a throttled warning naming the problem;
 the node never dies on one message. Service ``~/tare`` (std_srvs/Trigger): re-tare on the latest
@@ -18,7 +28,8 @@ the first sample that long after it too).
 
 Parameters (``ros2 param describe`` shows ranges and descriptions; invalid values are refused with
 the reason): robot | robot_description, sensor_frame, mode (live), remove_gravity (live), joints,
-filter.* (live), use_measured_velocity (live), stamp_tolerance (live), retare_after, parameters_file.
+filter.* (live), use_measured_velocity (live), stamp_tolerance (live), retare_after, parameters_file,
+plausibility.* (live).
 QoS: reliable, depth 100 for the data topics.
 """
 from __future__ import annotations
@@ -39,6 +50,7 @@ from arm_description.model import SENSOR_FRAME, ArmModel
 from basesense_ros import messages as m
 from basesense_ros.param_spec import Param
 from basesense_ros.params import ParamSet
+from basesense_ros.payload import apply_payload, changed as payload_changed, payload_params
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
 from basesense_ros.stamp_join import StampJoin
@@ -47,6 +59,7 @@ from ft_estimator.differentiation import METHODS, FilterConfig
 from ft_estimator.estimator import TorqueEstimator
 from ft_estimator.identified import load_parameters
 from ft_estimator.modes import MODES
+from ft_estimator.plausibility import AXES, Monitor, Plausibility, Verdict, plausibility_config, plausibility_params
 
 ALL = "all"
 JOINT_STATES, WRENCH = "joint_states", "base_wrench"  # the joined streams, named by their topics
@@ -82,6 +95,7 @@ def base_params() -> list[Param]:
               unit="s", read_only=True),
         Param("parameters_file", "", "identified parameter YAML (sensor offset/calibration, link "
               "inertias); empty: URDF values, ideal sensor", read_only=True),
+        *payload_params(),  # the accepted payload: in the gravity removal (basesense_ros.payload)
     ]
 
 
@@ -126,11 +140,16 @@ class FtEstimatorNode(Node):
         self.params = ParamSet(self, base_params(), self._on_change)
         self.model = self._load_model()
         self.params.add(joint_params(self.model.joint_names))
+        self.params.add(plausibility_params(self.model))
+        self.plausibility = Plausibility(self.model, plausibility_config(self.params.values))
+        # diagnostics at ERROR from an implausible sample until plausibility.window s of plausible ones
+        self.monitor = Monitor(self.plausibility, self.params["plausibility.window"])
         self.joint_names = self.model.joint_names
         parameters = None
         if self.params["parameters_file"]:
             parameters = load_parameters(self.params["parameters_file"])
         self.estimator = TorqueEstimator(self.model, estimator_config(self.params.values), parameters=parameters)
+        apply_payload(self.model, self.params.values)  # after the identified parameters
         cfg = self.estimator.config
         self.join = StampJoin((WRENCH, JOINT_STATES), int(round(cfg.stamp_tolerance * 1e9)))
         self.malformed = {JOINT_STATES: 0, WRENCH: 0}
@@ -162,8 +181,18 @@ class FtEstimatorNode(Node):
     def _on_change(self, changes: dict) -> None:
         if not hasattr(self, "estimator"):
             return
+        if any(k.startswith("plausibility.") for k in changes):
+            if not hasattr(self, "plausibility"):
+                return
+            self.plausibility.configure(plausibility_config({**self.params.values, **changes}))
+            self.monitor.window = float(changes.get("plausibility.window", self.monitor.window))
+            if all(k.startswith("plausibility.") for k in changes):
+                self.get_logger().info(f"parameters changed: {changes}")
+                return
         config = estimator_config({**self.params.values, **changes})
         config.validate(self.joint_names)  # ValueError -> the reason the change is refused
+        if payload_changed(changes):
+            apply_payload(self.model, {**self.params.values, **changes})
         self.estimator.configure(mode=config.mode, remove_gravity=config.remove_gravity, filter=config.filter,
                                  use_measured_velocity=config.use_measured_velocity,
                                  stamp_tolerance=config.stamp_tolerance)
@@ -204,7 +233,7 @@ class FtEstimatorNode(Node):
                 raise ValueError(f"base_wrench is in frame '{frame}', not the sensor frame "
                                  f"'{self.params['sensor_frame']}'")
             w = m.wrench_array(msg)
-            _finite(w, "base_wrench", ["force.x", "force.y", "force.z", "torque.x", "torque.y", "torque.z"])
+            _finite(w, "base_wrench", list(AXES))
         except ValueError as err:
             self.malformed[WRENCH] += 1
             self._warn("malformed base_wrench", f"dropped malformed base_wrench: {err}")
@@ -217,6 +246,7 @@ class FtEstimatorNode(Node):
             self._warn(f"drop {topic}", f"dropped {topic}: {res.dropped}")
         if res.restarted:
             self.estimator.reset()
+            self.monitor.reset()
             self.last_stamp = None
             self.origin = None
             self.get_logger().warn(f"clock jumped back on {topic} (to {stamp * 1e-9:.6f} s): buffers, "
@@ -230,15 +260,38 @@ class FtEstimatorNode(Node):
         stamp = sample.stamp
         if self.origin is None:
             self.origin = stamp
+        t = (stamp - self.origin) * 1e-9
+        idx = self.estimator.output_index
+        wrench = self.estimator.calibration.apply(sample.values[WRENCH])
+        last = self.estimator.last  # the filter's velocity (and acceleration, dynamic mode) one sample back
+        result = self.monitor.update(t, q, wrench, None if last is None else last.velocity,
+                                     last.acceleration if last is not None and
+                                     self.estimator.config.mode == "dynamic" else None)
+        if not result.ok:  # not fed to the estimator: its filter and tare never see the reading
+            self._implausible(stamp, q[idx], result.failed)
+            return
         try:
-            est = self.estimator.update((stamp - self.origin) * 1e-9, q, sample.values[WRENCH], v)
+            est = self.estimator.update(t, q, sample.values[WRENCH], v)
         except ValueError as err:  # inputs are checked on arrival; kept so that one sample never kills the node
             self._warn("estimate", f"no estimate for {stamp * 1e-9:.9f} s: {err}")
             return
-        idx = self.estimator.output_index
         self.pub.publish(m.joint_state(self.estimator.output_names, m.time_from_ns(stamp),
                                        position=q[idx], effort=est.torque[idx]))
         self.last_stamp = stamp
+        if self.monitor.changed:
+            self.get_logger().info(f"base_wrench plausible again for {self.monitor.window:.3f} s (last failure: "
+                                   f"{self.monitor.fault.message}; {self.monitor.invalid} implausible samples)")
+            self._publish_diagnostics()
+
+    def _implausible(self, stamp: int, q, verdict: Verdict) -> None:
+        """Answer an implausible sample: every effort NaN (the positions used), diagnostics to ERROR."""
+        self.pub.publish(m.joint_state(self.estimator.output_names, m.time_from_ns(stamp), position=q,
+                                       effort=np.full(len(q), np.nan)))
+        self.last_stamp = stamp
+        self._warn(f"implausible {verdict.check}",
+                   f"implausible base_wrench at {stamp * 1e-9:.9f} s, not used: {verdict.message}")
+        if self.monitor.changed:
+            self._publish_diagnostics()
 
     # ------------------------------------------------------------ services and diagnostics
     def _srv_tare(self, request, response):
@@ -259,6 +312,12 @@ class FtEstimatorNode(Node):
         bad = self.malformed[JOINT_STATES] + self.malformed[WRENCH]
         status.level = DiagnosticStatus.WARN if bad else DiagnosticStatus.OK
         status.message = f"{bad} malformed messages dropped" if bad else "ok"
+        mon = self.monitor
+        if mon.faulted:
+            status.level = DiagnosticStatus.ERROR
+            status.message = (f"implausible base_wrench ({mon.fault.message}): estimates with NaN efforts; "
+                              f"{mon.invalid} implausible samples")
+        f = mon.fault
         tare = self.estimator.tare_state
         values = {
             "mode": cfg.mode, "remove_gravity": str(cfg.remove_gravity), "pairs": c.joined,
@@ -267,6 +326,12 @@ class FtEstimatorNode(Node):
             "duplicates": c.duplicates, "stale": c.stale, "clock_resets": c.restarts,
             "last_stamp": "none" if self.last_stamp is None else f"{self.last_stamp * 1e-9:.9f}",
             "tare_time": "none" if tare is None else f"{tare.time + (self.origin or 0) * 1e-9:.9f}",
+            "plausibility": ("off" if not self.plausibility.config.enabled else
+                             "implausible" if mon.faulted else "ok"),
+            "invalid_samples": mon.invalid,
+            "check": "none" if f is None else f.check, "axis": "none" if f is None else f.axis,
+            "value": "none" if f is None else f"{f.value:.6g}", "limit": "none" if f is None else f"{f.limit:.6g}",
+            "plausible_for": "none" if mon.plausible_for is None else f"{mon.plausible_for:.3f}",
         }
         status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         msg = DiagnosticArray(status=[status])
