@@ -58,7 +58,8 @@ def _setup(name="puma-fine-triangle", controller="torque"):
     return cfg, model, values
 
 
-def run(faults, duration, overrides=None, gain_fault=None, name="puma-fine-triangle", controller="torque"):
+def run(faults, duration, overrides=None, gain_fault=None, name="puma-fine-triangle", controller="torque",
+        plausible=False):
     """The twin with ``faults`` (fault_injection scenario entries); ``gain_fault`` = (t, joint, k_int factor)
     raises a torque loop's gain mid-run. Returns (record, injector steps, period, effort limits)."""
     from arm_sim.simulator import ArmSimulator
@@ -83,8 +84,13 @@ def run(faults, duration, overrides=None, gain_fault=None, name="puma-fine-trian
             if k == int(round(at / cfg.control_period)) - 1:  # from the sample at ``at`` on
                 ctl.configure(j, with_gains(c0, k_int=c0.gains.k_int * factor))
             return False
+    check = None
+    if plausible:  # ft_estimator's plausibility at its defaults, as its node applies it
+        from ft_estimator.plausibility import Plausibility, plausibility_config, plausibility_params
+
+        check = Plausibility(model, plausibility_config({p.name: p.default for p in plausibility_params(model)}))
     rec = twin.run(sim, model, ctl, traj, duration, gravity_ff=bool(values["gravity_feedforward"]),
-                   supervisor=supervisor(values, model), abort=abort)
+                   supervisor=supervisor(values, model), abort=abort, plausibility=check)
     return rec, list(sim.steps), cfg.control_period, np.array(values["effort_limits"])
 
 
@@ -188,12 +194,19 @@ def test_a_limit_cycle_at_the_effort_limit_is_caught_within_half_a_second():
     assert excursion(rec) <= EXCURSION_CYCLE
 
 
-@pytest.mark.xfail(strict=True, reason="an out-of-range wrench is seen only through ft_estimator's plausibility "
-                   "(issue 11 item 1, helper plaus, not on main): twin.run(plausibility=...) is the hook")
 def test_an_out_of_range_wrench_is_detected_within_3_periods():
+    """Mz reads 1e6 N·m for 1 s: ft_estimator's plausibility (its defaults) marks those estimates invalid, the
+    supervisor degrades on the second one."""
     fault = {"class": "out_of_range", "onset": ONSET, "duration": 1.0, "axis": "torque.z", "size": 1e6}
-    rec, steps, T, _ = run([fault], ONSET + 1.5)
-    assert rec.detections and rec.detections[0][0] - rec.t[onset_index(steps)] <= 3 * T + 1e-9
+    end = ONSET + 1.0
+    rec, steps, T, limits = run([fault], end + 1.0, plausible=True)
+    (t_det, trigger, state), *_ = rec.detections
+    latency = int(round((t_det - rec.t[onset_index(steps)]) / T))
+    print(f"\nout_of_range: detected {latency} periods after onset ({trigger} -> {state}), final {rec.state[-1]}, "
+          f"excursion {math.degrees(excursion(rec)):.3f} deg")
+    assert trigger == "estimate" and state == "degraded" and 0 <= latency <= 3 and rec.state[-1] == "degraded"
+    assert longest_at_limit(rec, limits, end) <= 0.2
+    assert excursion(rec) <= EXCURSION
 
 
 TITAN = ("titan-triangle-1.5", "torque_pd")

@@ -120,9 +120,8 @@ class PositionStep:
             used = np.array(self.controller.needs_estimate)
             if self.relayed is not None and not self.relayed(k, sample):  # the estimator never saw this wrench
                 status = EST_MISSING
-            elif self.plausibility is not None and not self.plausibility.update(
-                    t_node, sample.position, sample.wrench).ok:  # ft_estimator: every effort NaN, not estimated
-                est, status = np.full(len(used), np.nan), EST_INVALID
+            elif self.plausibility is not None and not self._plausible(t_node, sample):
+                est, status = np.full(len(used), np.nan), EST_INVALID  # ft_estimator: every effort NaN
             else:
                 est = self.estimator.output(self.estimator.update(t_node, sample.position, sample.wrench))
                 status = EST_OK if np.all(np.isfinite(est[used])) else EST_INVALID
@@ -152,6 +151,14 @@ class PositionStep:
             return None
         return command
 
+    def _plausible(self, t: float, sample) -> bool:
+        """ft_estimator's check of the sample's wrench, as its node makes it (calibrated wrench, the estimator's
+        velocity one sample back; tare mode: no acceleration)."""
+        est = self.estimator
+        last = est.last
+        wrench = est.calibration.apply(sample.wrench)
+        return self.plausibility.update(t, sample.position, wrench, None if last is None else last.velocity).ok
+
     def record(self, answered: int) -> Record:
         """The Record of the first ``answered`` samples."""
         sup = None if self.arm is None else self.arm.supervisor
@@ -173,8 +180,8 @@ def run(sim, model, controller: ArmController, trajectory: Trajectory, duration:
     (:class:`experiments.fault_campaign.FaultySim`) tells which samples' wrench ft_estimator never gets
     (dropped, re-stamped, or non-finite, which the ft_estimator node drops as malformed): their estimate
     is missing, as over DDS. ``plausibility``: HOOK for ft_estimator's wrench plausibility (issue 11
-    item 1; an object with ``update(t, q, wrench) -> result`` whose ``.ok`` is False for an implausible
-    wrench, as the ft_estimator node applies it): such a sample's estimate is all NaN (invalid), and the
+    item 1: an :class:`ft_estimator.plausibility.Plausibility` or its ``Monitor``, applied as the
+    ft_estimator node applies it): an implausible sample's estimate is all NaN (invalid), and the
     estimator does not see it.
     """
     cfg = sim.config
