@@ -53,8 +53,12 @@ def _twin(plan, scenario: Path, steps: int) -> np.ndarray:
         values, _ = offline_values(str(files["joint_controller"]))
     sim = FaultySim(ArmSimulator(cfg), FaultInjector(load_scenario(scenario)))
     traj = build(trajectory_spec(values), sim.sim.reset(cfg.initial_positions).position, model.joint_names, model)
+    from ft_estimator.plausibility import Plausibility, plausibility_config, plausibility_params
+
+    defaults = {p.name: p.default for p in plausibility_params(model)}  # the ft_estimator node's, as in the plan
     rec = twin.run(sim, model, ArmController(joint_configs(values, model)), traj, steps * cfg.control_period,
-                   gravity_ff=bool(values["gravity_feedforward"]), supervisor=supervisor(values, model))
+                   gravity_ff=bool(values["gravity_feedforward"]), supervisor=supervisor(values, model),
+                   plausibility=Plausibility(model, plausibility_config(defaults)))
     print(f"\ntwin: the supervisor's transitions {rec.detections}")
     assert not any(s.dropped for s in sim.steps) and any(s.active for s in sim.steps)
     return rec.command, rec.saturated
