@@ -116,10 +116,11 @@ class TorqueEstimator:
         return Tare(t, q.copy(), wrench.copy(), static_torques(terms, wrench))
 
     # ------------------------------------------------------------------ per sample
-    def update(self, t: float, q, reading, velocity=None) -> Estimate:
+    def update(self, t: float, q, reading, velocity=None, terms: SampleTerms | None = None) -> Estimate:
         """Estimate for one sample: time (s), joint positions (rad, URDF order), raw sensor reading.
 
-        ``velocity`` (rad/s) is used only with ``use_measured_velocity``. Raises ValueError (the
+        ``velocity`` (rad/s) is used only with ``use_measured_velocity``. ``terms``: the model at these
+        q already evaluated (e.g. by the plausibility check of the same sample), else built here. Raises ValueError (the
         estimator's state is untouched) if an input has the wrong length or is not finite.
         """
         q = _vector(q, self.n, "joint positions")
@@ -137,7 +138,8 @@ class TorqueEstimator:
         due = self._retare_at is not None and float(t) >= self._retare_at - 1e-9
         if due:
             self._retare_at = None
-        terms = SampleTerms(self.model, q)
+        if terms is None:
+            terms = SampleTerms(self.model, q)
         if self._tare_pending or due:
             self.tare_state = self._make_tare(float(t), q, wrench, terms)
         tare = self.tare_state

@@ -57,7 +57,7 @@ from ft_estimator.config import EstimatorConfig
 from ft_estimator.differentiation import METHODS, FilterConfig
 from ft_estimator.estimator import TorqueEstimator
 from ft_estimator.identified import load_parameters
-from ft_estimator.modes import MODES
+from ft_estimator.modes import MODES, SampleTerms
 from ft_estimator.plausibility import AXES, Monitor, Plausibility, Verdict, plausibility_config, plausibility_params
 
 ALL = "all"
@@ -257,17 +257,15 @@ class FtEstimatorNode(Node):
             self.origin = stamp
         t = (stamp - self.origin) * 1e-9
         idx = self.estimator.output_index
-        wrench = self.estimator.calibration.apply(sample.values[WRENCH])
-        last = self.estimator.last  # the filter's velocity (and acceleration, dynamic mode) one sample back
-        result = self.monitor.update(t, q, wrench, None if last is None else last.velocity,
-                                     last.acceleration if last is not None and
-                                     self.estimator.config.mode == "dynamic" else None)
-        if not result.ok:  # not fed to the estimator: its filter and tare never see the reading
-            self._implausible(stamp, q[idx], result.failed)
-            return
-        try:
-            est = self.estimator.update(t, q, sample.values[WRENCH], v)
-        except ValueError as err:  # inputs are checked on arrival; kept so that one sample never kills the node
+        try:  # inputs are checked on arrival; kept so that one sample never kills the node
+            wrench = self.estimator.calibration.apply(sample.values[WRENCH])
+            terms = SampleTerms(self.model, q)  # evaluated once for the check and the estimate
+            result = self.monitor.update(t, q, wrench, terms=terms)  # at rest: the same checks as offline
+            if not result.ok:  # not fed to the estimator: its filter and tare never see the reading
+                self._implausible(stamp, q[idx], result.failed)
+                return
+            est = self.estimator.update(t, q, sample.values[WRENCH], v, terms=terms)
+        except ValueError as err:
             self._warn("estimate", f"no estimate for {stamp * 1e-9:.9f} s: {err}")
             return
         self.pub.publish(m.joint_state(self.estimator.output_names, m.time_from_ns(stamp),

@@ -51,6 +51,9 @@ replaces it. NaN/Inf never reach here (the node drops them as malformed); a non-
 reported as the ``finite`` check. Velocities, when given (the estimator's filter), enter the
 Coriolis and centrifugal part of c; None means at rest.
 
+Offline (``basesense estimate``): :func:`screen` checks a whole run the same way, sample by
+sample; the implausible samples come out as NaN and are counted.
+
 Usage (the ft_estimator node and force_control's contact estimate call the same code)::
 
     check = Plausibility(model, PlausibilityConfig())
@@ -161,9 +164,7 @@ class Result:
 
 def _worst(check: str, names, values, limits, units) -> Verdict:
     """The verdict of the entry with the largest |value| / limit."""
-    values, limits = np.asarray(values, dtype=float), np.asarray(limits, dtype=float)
-    ratio = np.abs(values) / limits
-    k = int(np.argmax(ratio))
+    k = int(np.argmax(np.abs(values) / limits))
     unit = units[k] if isinstance(units, (tuple, list)) else units
     return Verdict(check, names[k], float(values[k]), float(limits[k]), unit)
 
@@ -237,16 +238,18 @@ class Plausibility:
         limit = half_width + self.payload_allowance() + self.tolerance
         return _worst("model", AXES, np.asarray(wrench, dtype=float) - c, limit, UNITS)
 
-    def check_torque(self, q, wrench, velocity=None, acceleration=None) -> Verdict:
+    def check_torque(self, q, wrench, velocity=None, acceleration=None, terms: SampleTerms | None = None) -> Verdict:
         moving = velocity is not None and acceleration is not None
-        tau = SampleTerms(self.model, np.asarray(q, dtype=float)).transmitted(
+        terms = SampleTerms(self.model, np.asarray(q, dtype=float)) if terms is None else terms
+        tau = terms.transmitted(
             wrench, velocity if moving else None, acceleration if moving else None)
         return _worst("torque", self.model.joint_names, tau, self.effort * (1.0 + self.config.effort_margin), "N·m")
 
-    def check(self, t: float, q, wrench, velocity=None, acceleration=None) -> Result:
+    def check(self, t: float, q, wrench, velocity=None, acceleration=None,
+              terms: SampleTerms | None = None) -> Result:
         """Every enabled check of one sample (t s, q rad, calibrated wrench (6,), optional velocity
         rad/s and acceleration rad/s²); the checker is not changed. An empty Result (ok) when
-        ``enabled`` is off."""
+        ``enabled`` is off. ``terms``: the model at q already evaluated (shared with the estimator)."""
         cfg = self.config
         if not cfg.enabled:
             return Result()
@@ -264,16 +267,17 @@ class Plausibility:
         if cfg.model:
             verdicts.append(self.check_model(wrench, c, half))
         if cfg.torque:
-            verdicts.append(self.check_torque(q, wrench, velocity, acceleration))
+            verdicts.append(self.check_torque(q, wrench, velocity, acceleration, terms))
         return Result(tuple(verdicts))
 
     def accept(self, t: float, wrench) -> None:
         """Make (t, wrench) the rate check's reference (call it for plausible samples only)."""
         self._ref = (float(t), np.array(wrench, dtype=float))
 
-    def update(self, t: float, q, wrench, velocity=None, acceleration=None) -> Result:
+    def update(self, t: float, q, wrench, velocity=None, acceleration=None,
+               terms: SampleTerms | None = None) -> Result:
         """:meth:`check`, then :meth:`accept` if the sample is plausible."""
-        result = self.check(t, q, wrench, velocity, acceleration)
+        result = self.check(t, q, wrench, velocity, acceleration, terms)
         if result.ok:
             self.accept(t, wrench)
         return result
@@ -300,9 +304,10 @@ class Monitor:
         self.last_time: float | None = None
         self.changed = False
 
-    def update(self, t: float, q, wrench, velocity=None, acceleration=None) -> Result:
+    def update(self, t: float, q, wrench, velocity=None, acceleration=None,
+               terms: SampleTerms | None = None) -> Result:
         """Check one sample (t in s of stamp time; see :meth:`Plausibility.check`) and update the state."""
-        result = self.checker.update(t, q, wrench, velocity, acceleration)
+        result = self.checker.update(t, q, wrench, velocity, acceleration, terms)
         was = self.faulted
         self.last_time = float(t)
         if not result.ok:
@@ -329,6 +334,42 @@ class Monitor:
         """A clock jump: the rate reference and the window restart (a fault stays until a window passes)."""
         self.checker.reset()
         self.valid_since = None
+
+
+
+@dataclass(frozen=True)
+class Screen:
+    """The plausibility of a whole run (:func:`screen`): ``valid`` (N,) bool, and the failed verdict
+    of every implausible sample as (index, Verdict)."""
+
+    valid: np.ndarray
+    failures: tuple[tuple[int, Verdict], ...]
+
+    @property
+    def invalid(self) -> int:
+        return int(self.failures.__len__())
+
+    def summary(self, limit: int = 3) -> str:
+        """How many samples are implausible and the first ``limit`` reasons, in words."""
+        if not self.failures:
+            return f"all {self.valid.size} samples plausible"
+        first = "; ".join(f"sample {k}: {v.message}" for k, v in self.failures[:limit])
+        return f"{self.invalid} of {self.valid.size} samples implausible (first: {first})"
+
+
+def screen(checker: Plausibility, t, Q, W) -> Screen:
+    """Check the samples of a run in order, as the ft_estimator node does (at rest: no velocities;
+    the rate check against the last plausible sample): t (N,) s, Q (N, n) rad, calibrated wrenches
+    W (N, 6). The checker's rate reference is left at the run's last plausible sample."""
+    t, Q, W = np.asarray(t, dtype=float), np.asarray(Q, dtype=float), np.asarray(W, dtype=float)
+    valid = np.ones(len(t), dtype=bool)
+    failures = []
+    for k in range(len(t)):
+        result = checker.update(t[k], Q[k], W[k])
+        if not result.ok:
+            valid[k] = False
+            failures.append((k, result.failed))
+    return Screen(valid, tuple(failures))
 
 
 # ------------------------------------------------------------------ node parameters
