@@ -175,3 +175,34 @@ def test_error_messages(tmp_path, capsys):
     assert "unknown robot 'robot9'" in capsys.readouterr().err
     assert main(["--urdf", "puma550", "--input", str(tmp_path / "nothing"), "--output", "y.csv"]) == 1
     assert "does not exist" in capsys.readouterr().err
+
+
+def test_implausible_samples_come_out_as_nan_and_are_counted(tmp_path, run, capsys):
+    """Two samples out of range (Fz -1e7 N, Mz 1e6 N·m), as ft_estimator's plausibility checks reject
+    them: NaN rows, counted on stderr, and not fed to the estimator (the other rows are the library
+    fed the plausible samples only, the tare included); --no-plausibility uses every sample."""
+    model, samples = run
+    bad = {0: (2, -1e7), 60: (5, 1e6)}
+    faulty = []
+    for k, s in enumerate(samples):
+        w = s.wrench.copy()
+        if k in bad:
+            w[bad[k][0]] = bad[k][1]
+        faulty.append(type(s)(**{**s.__dict__, "wrench": w}))
+    src, out = tmp_path / "samples.csv", tmp_path / "torques.csv"
+    _write_csv(src, model, faulty)
+    assert main(["--urdf", "puma550", "--input", str(src), "--output", str(out), "--mode", "tare"]) == 0
+    err = capsys.readouterr().err
+    assert "2 of 120 samples implausible (first: sample 0: range check: force.z = -1e+07 N beyond its limit" in err
+    assert "120 samples, 2 implausible (NaN)" in err
+    _, data = _read_out(out)
+    assert np.isnan(data[[0, 60], 1:]).all() and not np.isnan(np.delete(data, [0, 60], axis=0)).any()
+    good = [s for k, s in enumerate(faulty) if k not in bad]
+    est = TorqueEstimator(model, EstimatorConfig(mode="tare"))
+    expected = [est.output(est.update(s.time - samples[0].time, s.position, s.wrench)) for s in good]
+    assert _close(np.delete(data, [0, 60], axis=0)[:, 1:], expected)
+    assert main(["--urdf", "puma550", "--input", str(src), "--output", str(out), "--mode", "tare",
+                 "--no-plausibility"]) == 0
+    _, data = _read_out(out)
+    assert not np.isnan(data).any() and "samples implausible" not in capsys.readouterr().err
+    assert np.abs(data[1:, 1:]).max() > 1e5  # the bad first sample is then the tare

@@ -5,7 +5,7 @@
                        [--sensor-frame base_ft_sensor] [--remove-gravity] [--joints j1,j2,...]
                        [--joint-states-topic /joint_states] [--wrench-topic /base_wrench]
                        [--stamp-tolerance 0.001] [--filter-method svf|savgol] [--filter-cutoff 10]
-                       [--measured-velocity] [--per-sample]
+                       [--measured-velocity] [--per-sample] [--no-plausibility]
 
 Also runnable as ``python -m basesense.estimate ...``. The computation is the node's
 (:class:`ft_estimator.TorqueEstimator`, one sample after the other, the first sample is the tare),
@@ -24,6 +24,9 @@ CSV input convention (one row per sample, header row first, comma separated):
   - any other column is ignored, except a ``<name>.position`` column whose joint is not in the
     URDF, which is an error (the file is probably from another robot).
 Output CSV: ``time`` plus ``<joint>.effort`` (N·m) for each estimated joint, one row per input row.
+A sample that fails ft_estimator's plausibility checks (:mod:`ft_estimator.plausibility`, the node's
+default limits, checked in order like the node) is not fed to the estimator and its row is NaN; the
+count and the first reasons go to stderr (``--no-plausibility``: use every sample).
 
 Bag input (a rosbag2 directory, read with rosbags): sensor_msgs/JointState on
 ``--joint-states-topic`` and geometry_msgs/WrenchStamped on ``--wrench-topic``, paired by header
@@ -178,13 +181,23 @@ def read_bag(path: Path, joint_names: list[str], js_topic: str, wrench_topic: st
 
 
 # ------------------------------------------------------------------ computation and output
-def estimate(estimator, samples: Samples, batch: bool | None = None) -> np.ndarray:
+def estimate(estimator, samples: Samples, batch: bool | None = None, valid: np.ndarray | None = None) -> np.ndarray:
     """Output-joint torques (N, k) of a fresh ``estimator`` fed the samples one after the other like the
     node does. ``batch``: None = vectorised (:func:`ft_estimator.batch.estimate_run`) when
     :func:`ft_estimator.batch.supported` allows the configuration, True = require it (ValueError if
-    not), False = the per-sample loop."""
+    not), False = the per-sample loop. ``valid`` (N,) bool (e.g. :func:`screen_samples`): the other
+    samples are not fed to the estimator (as the node skips an implausible one) and come out as NaN."""
     from ft_estimator.batch import estimate_run, supported
 
+    if valid is not None:
+        keep = np.asarray(valid, dtype=bool)
+        out = np.full((len(samples.seconds), len(estimator.output_names)), np.nan)
+        if keep.any():
+            out[keep] = estimate(estimator, Samples([t for t, k in zip(samples.time, keep) if k],
+                                                    samples.seconds[keep], samples.position[keep],
+                                                    None if samples.velocity is None else samples.velocity[keep],
+                                                    samples.wrench[keep]), batch)
+        return out
     if batch is None:
         batch = supported(estimator.config)
     if batch:
@@ -196,6 +209,16 @@ def estimate(estimator, samples: Samples, batch: bool | None = None) -> np.ndarr
         est = estimator.update(samples.seconds[k], samples.position[k], samples.wrench[k], v)
         out[k] = estimator.output(est)
     return out
+
+
+def screen_samples(estimator, samples: Samples):
+    """The plausibility of every sample (``ft_estimator.plausibility.screen`` with the node's default
+    limits for the estimator's arm, on the calibrated wrenches, in order like the node)."""
+    from ft_estimator.batch import calibrate
+    from ft_estimator.plausibility import Plausibility, screen
+
+    return screen(Plausibility(estimator.model), samples.seconds, samples.position,
+                  calibrate(estimator.calibration, samples.wrench))
 
 
 def write_csv(out, times: list[str], names: list[str], torques: np.ndarray) -> None:
@@ -237,7 +260,11 @@ def run(args: argparse.Namespace) -> int:
     if args.measured_velocity and samples.velocity is None:
         raise CommandError(f"--measured-velocity needs recorded velocities: {source} has no "
                            f"'<joint>.velocity' for every joint")
-    torques = estimate(estimator, samples, batch=False if args.per_sample else None)
+    checked = None if args.no_plausibility else screen_samples(estimator, samples)
+    torques = estimate(estimator, samples, batch=False if args.per_sample else None,
+                       valid=None if checked is None else checked.valid)
+    if checked is not None and checked.invalid:
+        print(f"basesense estimate: {checked.summary()}: their rows are NaN", file=sys.stderr)
     if args.output == "-":
         write_csv(sys.stdout, samples.time, estimator.output_names, torques)
     else:
@@ -246,7 +273,8 @@ def run(args: argparse.Namespace) -> int:
                 write_csv(out, samples.time, estimator.output_names, torques)
         except OSError as err:
             raise CommandError(f"cannot write {args.output}: {err.strerror}") from None
-        print(f"basesense estimate: {len(torques)} samples, mode {config.mode}, joints "
+        screened = "" if checked is None else f", {checked.invalid} implausible (NaN)"
+        print(f"basesense estimate: {len(torques)} samples{screened}, mode {config.mode}, joints "
               f"{estimator.output_names} -> {args.output}", file=sys.stderr)
     return 0
 
@@ -273,6 +301,10 @@ def add_parser(subparsers) -> None:
     p.add_argument("--per-sample", action="store_true",
                    help="feed the samples one by one like the node (bit-identical to it; default: "
                         "vectorised when the mode allows, equal to rounding)")
+    p.add_argument("--no-plausibility", action="store_true",
+                   help="use every sample (default: samples failing ft_estimator's plausibility checks with "
+                        "their default limits -- sensor range, rate, the arm's model, effort limits -- are "
+                        "not used and come out as NaN, counted on stderr)")
     p.set_defaults(func=run)
 
 
