@@ -74,8 +74,12 @@ def test_lockstep_dds_run_with_the_injector_equals_its_twin(tmp_path, domain):
          "remappings": {"base_wrench": "base_wrench_raw"}},
         {"package": "fault_injection", "executable": "fault_injector", "name": "fault_injector",
          "parameters": {"scenario_file": str(scenario)}},
+        # plausibility off: this test is the injector's determinism, and its twin has no checks; with
+        # them on, the +50 N·m onset and the limit cycle's full-effort swings (105 of 250 samples) are
+        # answered with NaN efforts, each of which today's joint_controller answers only after its
+        # 1 s estimate_timeout
         {"package": "ft_estimator", "executable": "ft_estimator", "name": "ft_estimator",
-         "params_files": [str(files["ft_estimator"])]},
+         "params_files": [str(files["ft_estimator"])], "parameters": {"plausibility.enabled": False}},
         {"package": "joint_controllers", "executable": "joint_controller", "name": "joint_controller",
          "params_files": [str(files["joint_controller"])]}]})
     commands = []

@@ -25,6 +25,7 @@ import numpy as np
 
 from basesense_ros.stamps import to_ns
 from ft_estimator import EstimatorConfig, TorqueEstimator
+from ft_estimator.plausibility import Plausibility
 from joint_controllers.laws import ArmController
 from joint_controllers.trajectories import Trajectory
 
@@ -69,6 +70,7 @@ class Record:
     tau_est: np.ndarray
     transmitted: np.ndarray  # N·m, ground truth joint torque
     saturated: np.ndarray  # bool
+    implausible: int = 0  # samples whose wrench ft_estimator's plausibility checks rejected
 
     @property
     def error(self) -> np.ndarray:
@@ -89,9 +91,12 @@ class PositionStep:
     FIELDS = ("q", "q_true", "qd", "command", "tau_des", "tau_est", "transmitted")
 
     def __init__(self, model, controller: ArmController, trajectory: Trajectory, steps: int,
-                 estimator: TorqueEstimator | None, gravity_ff: bool, abort=None):
+                 estimator: TorqueEstimator | None, gravity_ff: bool, abort=None,
+                 plausibility: Plausibility | None = None):
         self.model, self.controller, self.trajectory = model, controller, trajectory
         self.estimator, self.gravity_ff, self.abort = estimator, gravity_ff, abort
+        self.plausibility = plausibility
+        self.implausible = 0  # samples whose wrench the checks rejected
         n = len(controller.joints)
         self.rec = {k: np.zeros((steps, n)) for k in self.FIELDS}
         self.saturated = np.zeros((steps, n), dtype=bool)
@@ -105,12 +110,19 @@ class PositionStep:
             self.origin = stamp
         t_node = (stamp - self.origin) * 1e-9
         sp = self.trajectory.sample(t_node)
-        est = None
+        est, hold = None, False
         if self.estimator is not None:
-            est = self.estimator.output(self.estimator.update(t_node, sample.position, sample.wrench))
+            if self.plausibility is not None and not self.plausibility.update(
+                    t_node, sample.position, self.estimator.calibration.apply(sample.wrench)).ok:
+                # the node answers with NaN efforts; the joint_controller drops them and answers the
+                # sample as one without its estimate (the torque integral held)
+                self.implausible += 1
+                hold = True
+            else:
+                est = self.estimator.output(self.estimator.update(t_node, sample.position, sample.wrench))
         ff = self.model.gravity_torque(sample.position) if self.gravity_ff else self.zeros
         outs = self.controller.update(sample.position, sample.velocity, sp.position, sp.velocity,
-                                      tau_est=est, tau_ff=ff, tau_ref=sp.torque)
+                                      tau_est=est, tau_ff=ff, tau_ref=sp.torque, hold_integral=hold)
         command = np.array([o.command for o in outs])
         rec = self.rec
         self.t[k] = sample.time
@@ -127,16 +139,20 @@ class PositionStep:
 
     def record(self, answered: int) -> Record:
         """The Record of the first ``answered`` samples."""
-        return Record(self.t[:answered], *(self.rec[k][:answered] for k in self.FIELDS), self.saturated[:answered])
+        return Record(self.t[:answered], *(self.rec[k][:answered] for k in self.FIELDS), self.saturated[:answered],
+                      self.implausible)
 
 
 def run(sim, model, controller: ArmController, trajectory: Trajectory, duration: float,
         estimator: TorqueEstimator | None = None, gravity_ff: bool = True, q0=None, abort=None,
-        retare_after: float = 0.0) -> Record:
+        retare_after: float = 0.0, plausibility: bool = False) -> Record:
     """``duration`` s of the position twin from rest at ``q0`` (default: the sim's initial positions).
 
     ``estimator``: the torque estimate of the laws that use one (default :func:`tare_estimator`,
     what the DDS experiments run); ``retare_after`` (s, 0 = never) is its parameter of that name.
+    ``plausibility``: check each wrench as the ft_estimator node does with its default limits
+    (:mod:`ft_estimator.plausibility`): a rejected sample is not fed to the estimator and the
+    controller answers it without an estimate (``Record.implausible`` counts them).
     ``abort(k, sample, outputs)`` may return True to stop early (e.g. a diverging trial).
     """
     cfg = sim.config
@@ -145,6 +161,7 @@ def run(sim, model, controller: ArmController, trajectory: Trajectory, duration:
     if estimator is None and any(controller.needs_estimate):
         estimator = tare_estimator(model, retare_after)
     steps = int(round(duration / cfg.control_period))
-    step = PositionStep(model, controller, trajectory, steps, estimator, gravity_ff, abort)
+    check = Plausibility(model) if plausibility and estimator is not None else None
+    step = PositionStep(model, controller, trajectory, steps, estimator, gravity_ff, abort, check)
     _, answered = closed_loop(sim, sample, step, steps)
     return step.record(answered)

@@ -69,8 +69,9 @@ def offline(name: str, controller: str, duration: float | None = None, gains_fil
     rec = twin.run(sim_, model, ArmController(joint_configs(values, model)), traj,
                       duration or exp.duration, gravity_ff=bool(values["gravity_feedforward"]),
                       retare_after=float(plan.params["ft_estimator"].get("retare_after", 0.0)),
-                      abort=None if observe is None else _watch(observe))
-    out = {"wall_s": time.time() - t0, "cpu_s": time.process_time() - c0, "samples": int(rec.t.size)}
+                      abort=None if observe is None else _watch(observe), plausibility=True)
+    out = {"wall_s": time.time() - t0, "cpu_s": time.process_time() - c0, "samples": int(rec.t.size),
+           "implausible": rec.implausible}
     if isinstance(exp, TorqueExperiment):
         j = names.index(exp.joints[0])
         for k, v in metrics.torque_tracking(rec.tau_des[:, j], rec.transmitted[:, j]).items():
