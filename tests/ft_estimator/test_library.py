@@ -188,15 +188,17 @@ def test_config_files_set_only_known_parameters_with_valid_values(name):
     import yaml
     from arm_sim.config import flatten
     from ft_estimator.node import base_params, estimator_config, joint_params
+    from ft_estimator.plausibility import Plausibility, plausibility_config, plausibility_params
 
     root = __import__("pathlib").Path(__file__).resolve().parents[2]
     doc = yaml.safe_load((root / "config" / name).read_text())
     values = flatten(doc["ft_estimator"]["ros__parameters"])
     model = ArmModel.from_urdf(urdf_path(values["robot"]))
-    specs = {p.name: p for p in base_params() + joint_params(model.joint_names)}
+    specs = {p.name: p for p in base_params() + joint_params(model.joint_names) + plausibility_params(model)}
     assert set(values) <= set(specs), set(values) - set(specs)
     for key, value in values.items():
         assert type(value) is type(specs[key].default), key  # ROS types: 12.0, not 12
         assert specs[key].validate(value) is None, key
     full = {k: p.default for k, p in specs.items()} | values
     estimator_config(full).validate(model.joint_names)
+    Plausibility(model, plausibility_config(full))  # validates

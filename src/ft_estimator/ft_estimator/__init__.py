@@ -12,7 +12,9 @@ Modules: torque_map (A(q), eqs 2.10-2.11), modes (static / tare / dynamic, eqs 2
 once for both paths), differentiation (velocity/acceleration filter, per step and over a whole run),
 calibration (C (reading - offset)), identified (parameter file), config (typed
 configuration), estimator (stateful, per sample), batch (the same modes over N samples at
-once, the model evaluated by ArmModel's vectorised chain: ``ft_estimator.batch.estimate_batch``).
+once, the model evaluated by ArmModel's vectorised chain: ``ft_estimator.batch.estimate_batch``),
+plausibility (the checks of each wrench sample before it is used: sensor range, rate, the arm
+model's envelope, effort limits; ``Plausibility``, ``Monitor``, ``screen``).
 The node pairs joint states and wrenches by stamp with :mod:`basesense_ros.stamp_join`.
 """
 from ft_estimator.calibration import Calibration
