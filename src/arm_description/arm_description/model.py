@@ -317,8 +317,10 @@ class ArmModel:
         vf = np.zeros(6 + n) if v is None else np.concatenate([np.zeros(6), np.asarray(v, dtype=float)])
         M = pin.crba(model, data, qf)  # upper triangle filled
         h = pin.nonLinearEffects(model, data, qf, vf)
-        Mjj = np.triu(M[6:, 6:]) + np.triu(M[6:, 6:], 1).T
-        K = np.linalg.solve(Mjj, np.asarray(M[:6, 6:]).T).T  # M_bj M_jj^-1 (M_jj symmetric)
+        Mjj = np.array(M[6:, 6:])
+        lower = np.tril_indices(n, -1)
+        Mjj[lower] = Mjj.T[lower]  # the symmetric lower half
+        K = np.linalg.solve(Mjj, M[:6, 6:].T).T  # M_bj M_jj^-1 (M_jj symmetric)
         return K @ h[6:] - h[:6], K
 
     def reach(self) -> float:

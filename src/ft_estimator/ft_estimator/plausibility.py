@@ -164,7 +164,7 @@ class Result:
 
 def _worst(check: str, names, values, limits, units) -> Verdict:
     """The verdict of the entry with the largest |value| / limit."""
-    k = int(np.argmax(np.abs(values) / limits))
+    k = int((np.abs(values) / limits).argmax())
     unit = units[k] if isinstance(units, (tuple, list)) else units
     return Verdict(check, names[k], float(values[k]), float(limits[k]), unit)
 
