@@ -23,7 +23,9 @@ A sample is plausible when every verdict is. The four checks, in the order they 
   not come from the arm. On the PUMA's Mz (joint 1's torque, effort 97.6 N·m) the default admits
   4.9 kN·m/s, 39 N·m per 8 ms sample: a 50 N·m step is rejected, a smaller one is left to the
   controllers' supervisors. Sensor noise is not added: it must stay far below that per-sample
-  change (0.05 N·m here).
+  change (0.05 N·m here). A controller that switches its joints between full efforts from one
+  period to the next (a bang-bang limit cycle) violates the assumption too: those samples are
+  rejected as well (105 of 250 in the issue's +50 N·m PUMA limit cycle), which is a fault anyway.
 - ``model``: the residual W - c(q, v) must lie within what the arm's own torques, a payload and the
   sensor's accuracy explain, per axis:
 
@@ -48,8 +50,10 @@ A sample is plausible when every verdict is. The four checks, in the order they 
 Default payload allowance: the arm's moving mass (an arm carries at most about its own moving
 mass; the Titan II's 21.4 kg test payload is a third of its 65 kg). A declared ``payload_mass``
 replaces it. NaN/Inf never reach here (the node drops them as malformed); a non-finite value is
-reported as the ``finite`` check. Velocities, when given (the estimator's filter), enter the
-Coriolis and centrifugal part of c; None means at rest.
+reported as the ``finite`` check. Velocities, when given, enter the Coriolis and centrifugal part
+of c (None: at rest). The ft_estimator node and :func:`screen` check at rest, so the check depends
+on the sample alone and not on a filter's state; a motion's velocity terms are left to the
+envelope, whose full-effort accelerations dwarf them (every catalog run passes).
 
 Offline (``basesense estimate``): :func:`screen` checks a whole run the same way, sample by
 sample; the implausible samples come out as NaN and are counted.
@@ -89,8 +93,8 @@ class PlausibilityConfig:
     """Limits of :class:`Plausibility` (module docstring). None = the documented default.
 
     ``range`` (6,) rated range per axis (N, N·m); ``rate`` (6,) maximum rate per axis (N/s, N·m/s),
-    None = the arm-motion envelope over ``slew_time``; in both a 0 entry means that axis' default; ``payload_mass`` kg (None = the arm's moving
-    mass); ``effort_margin`` fraction above the URDF effort limits; ``accuracy`` fraction of the
+    None = the arm-motion envelope over ``slew_time``; in both a 0 entry means that axis' default;
+    ``payload_mass`` kg (None = the arm's moving mass); ``effort_margin`` fraction above the URDF effort limits; ``accuracy`` fraction of the
     range allowed as sensor error; ``model``/``torque`` switch those two checks.
     """
 
