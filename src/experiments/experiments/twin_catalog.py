@@ -49,7 +49,7 @@ def offline(name: str, controller: str, duration: float | None = None, gains_fil
     from experiments.plan import write_params
     from experiments.catalog import TorqueExperiment
     from experiments import twin
-    from joint_controllers.config import joint_configs, offline_values, trajectory_spec
+    from joint_controllers.config import joint_configs, offline_values, supervisor, trajectory_spec
     from joint_controllers.laws import ArmController
     from joint_controllers.trajectories import build
 
@@ -69,9 +69,13 @@ def offline(name: str, controller: str, duration: float | None = None, gains_fil
     rec = twin.run(sim_, model, ArmController(joint_configs(values, model)), traj,
                       duration or exp.duration, gravity_ff=bool(values["gravity_feedforward"]),
                       retare_after=float(plan.params["ft_estimator"].get("retare_after", 0.0)),
-                      abort=None if observe is None else _watch(observe), plausibility=True)
+                      abort=None if observe is None else _watch(observe),
+                      supervisor=supervisor(values, model), plausibility=True)
+    # the safety supervisor's transitions (0 in a fault-free run: no false stop)
     out = {"wall_s": time.time() - t0, "cpu_s": time.process_time() - c0, "samples": int(rec.t.size),
-           "implausible": rec.implausible}
+           "supervisor_faults": float(len(rec.detections)), "implausible": rec.implausible}
+    if rec.detections:
+        out["supervisor_first_fault_t"] = float(rec.detections[0][0])
     if isinstance(exp, TorqueExperiment):
         j = names.index(exp.joints[0])
         for k, v in metrics.torque_tracking(rec.tau_des[:, j], rec.transmitted[:, j]).items():
