@@ -53,7 +53,8 @@ replaces it. NaN/Inf never reach here (the node drops them as malformed); a non-
 reported as the ``finite`` check. Velocities, when given, enter the Coriolis and centrifugal part
 of c (None: at rest). The ft_estimator node and :func:`screen` check at rest, so the check depends
 on the sample alone and not on a filter's state; a motion's velocity terms are left to the
-envelope, whose full-effort accelerations dwarf them (every catalog run passes).
+envelope, whose full-effort accelerations dwarf them (all 22 position runs of the experiment
+catalog, full length, offline twins: no sample rejected).
 
 Offline (``basesense estimate``): :func:`screen` checks a whole run the same way, sample by
 sample; the implausible samples come out as NaN and are counted.
