@@ -25,6 +25,7 @@ import numpy as np
 
 from basesense_ros.stamps import to_ns
 from ft_estimator import EstimatorConfig, TorqueEstimator
+from ft_estimator.plausibility import Plausibility
 from joint_controllers.laws import ArmController
 from joint_controllers.supervisor import (EST_INVALID, EST_MISSING, EST_OK, EST_UNUSED, SampleCheck,
                                           SupervisedArm, Supervisor)
@@ -73,6 +74,7 @@ class Record:
     saturated: np.ndarray  # bool
     state: np.ndarray | None = None  # the supervisor's state per sample (None: run without one)
     detections: tuple = ()  # the supervisor's transitions (t, trigger, state entered)
+    implausible: int = 0  # samples whose wrench ft_estimator's plausibility checks rejected
 
     @property
     def error(self) -> np.ndarray:
@@ -94,13 +96,14 @@ class PositionStep:
 
     def __init__(self, model, controller: ArmController, trajectory: Trajectory, steps: int,
                  estimator: TorqueEstimator | None, gravity_ff: bool, abort=None,
-                 supervisor: Supervisor | None = None, relayed=None, plausibility=None):
+                 supervisor: Supervisor | None = None, relayed=None, plausibility: Plausibility | None = None):
         self.model, self.controller, self.trajectory = model, controller, trajectory
         self.estimator, self.gravity_ff, self.abort = estimator, gravity_ff, abort
         self.arm = None if supervisor is None else SupervisedArm(controller, supervisor)
         self.relayed = relayed  # relayed(k, sample) -> False: sample k's wrench never reached the estimator
-        self.plausibility = plausibility
         self.states = np.empty(steps, dtype=object)
+        self.plausibility = plausibility
+        self.implausible = 0  # samples whose wrench the checks rejected
         n = len(controller.joints)
         self.rec = {k: np.zeros((steps, n)) for k in self.FIELDS}
         self.saturated = np.zeros((steps, n), dtype=bool)
@@ -116,18 +119,24 @@ class PositionStep:
         sp = self.trajectory.sample(t_node)
         est = None
         status = EST_UNUSED
+        hold = False
         if self.estimator is not None:
-            used = np.array(self.controller.needs_estimate)
-            if self.relayed is not None and not self.relayed(k, sample):  # the estimator never saw this wrench
+            if self.relayed is None or self.relayed(k, sample):
+                if self.plausibility is not None and not self.plausibility.update(
+                        t_node, sample.position, self.estimator.calibration.apply(sample.wrench)).ok:
+                    # the ft_estimator node answers with every effort NaN and does not feed its estimator
+                    self.implausible += 1
+                    est = np.full(len(self.controller.joints), np.nan)
+                    status, hold = EST_INVALID, True
+                else:
+                    est = self.estimator.output(self.estimator.update(t_node, sample.position, sample.wrench))
+                    used = np.array(self.controller.needs_estimate)
+                    status = EST_OK if np.all(np.isfinite(est[used])) else EST_INVALID
+            else:  # the estimator never saw this sample's wrench: no estimate for it
                 status = EST_MISSING
-            elif self.plausibility is not None and not self._plausible(t_node, sample):
-                est, status = np.full(len(used), np.nan), EST_INVALID  # ft_estimator: every effort NaN
-            else:
-                est = self.estimator.output(self.estimator.update(t_node, sample.position, sample.wrench))
-                status = EST_OK if np.all(np.isfinite(est[used])) else EST_INVALID
         ff = self.model.gravity_torque(sample.position) if self.gravity_ff else self.zeros
-        if self.arm is None:
-            bad = status in (EST_MISSING, EST_INVALID)  # the bare laws: the integral held, as the nodes did
+        if self.arm is None:  # the bare laws: a missing or invalid estimate is not used, the integral held
+            bad = hold or status in (EST_MISSING, EST_INVALID)
             outs = self.controller.update(sample.position, sample.velocity, sp.position, sp.velocity,
                                           tau_est=None if bad else est, tau_ff=ff, tau_ref=sp.torque,
                                           hold_integral=bad)
@@ -151,38 +160,33 @@ class PositionStep:
             return None
         return command
 
-    def _plausible(self, t: float, sample) -> bool:
-        """ft_estimator's check of the sample's wrench, as its node makes it (calibrated wrench, the estimator's
-        velocity one sample back; tare mode: no acceleration)."""
-        est = self.estimator
-        last = est.last
-        wrench = est.calibration.apply(sample.wrench)
-        return self.plausibility.update(t, sample.position, wrench, None if last is None else last.velocity).ok
-
     def record(self, answered: int) -> Record:
         """The Record of the first ``answered`` samples."""
         sup = None if self.arm is None else self.arm.supervisor
         return Record(self.t[:answered], *(self.rec[k][:answered] for k in self.FIELDS), self.saturated[:answered],
-                      None if sup is None else self.states[:answered], () if sup is None else tuple(sup.detections))
+                      None if sup is None else self.states[:answered], () if sup is None else tuple(sup.detections),
+                      self.implausible)
 
 
 def run(sim, model, controller: ArmController, trajectory: Trajectory, duration: float,
         estimator: TorqueEstimator | None = None, gravity_ff: bool = True, q0=None, abort=None,
-        retare_after: float = 0.0, supervisor: Supervisor | None = None, plausibility=None) -> Record:
+        retare_after: float = 0.0, supervisor: Supervisor | None = None,
+        plausibility: "bool | Plausibility" = False) -> Record:
     """``duration`` s of the position twin from rest at ``q0`` (default: the sim's initial positions).
 
     ``estimator``: the torque estimate of the laws that use one (default :func:`tare_estimator`,
     what the DDS experiments run); ``retare_after`` (s, 0 = never) is its parameter of that name.
+    ``plausibility``: check each wrench as the ft_estimator node does (calibrated wrench, at rest), True
+    with its default limits (:mod:`ft_estimator.plausibility`), or a given
+    :class:`~ft_estimator.plausibility.Plausibility` (or its ``Monitor``): a rejected sample is not fed to the estimator and the
+    controller answers it without an estimate (``Record.implausible`` counts them).
     ``abort(k, sample, outputs)`` may return True to stop early (e.g. a diverging trial).
     ``supervisor``: the joint_controller node's safety supervisor
     (:func:`joint_controllers.config.supervisor`), stepped as the node steps it; None runs the bare laws
     (tuning trials). A ``sim`` that relays the wrench through a fault injector
     (:class:`experiments.fault_campaign.FaultySim`) tells which samples' wrench ft_estimator never gets
     (dropped, re-stamped, or non-finite, which the ft_estimator node drops as malformed): their estimate
-    is missing, as over DDS. ``plausibility``: HOOK for ft_estimator's wrench plausibility (issue 11
-    item 1: an :class:`ft_estimator.plausibility.Plausibility` or its ``Monitor``, applied as the
-    ft_estimator node applies it): an implausible sample's estimate is all NaN (invalid), and the
-    estimator does not see it.
+    is missing, as over DDS.
     """
     cfg = sim.config
     sample = sim.reset(cfg.initial_positions if q0 is None else q0)
@@ -197,9 +201,11 @@ def run(sim, model, controller: ArmController, trajectory: Trajectory, duration:
             return not st.dropped and st.stamp == to_ns(sample.time) and bool(np.all(np.isfinite(st.wrench)))
     if supervisor is not None:
         supervisor.reset(0.0)
-    if plausibility is not None:
-        plausibility.reset()
+    check = plausibility if hasattr(plausibility, "update") else (
+        Plausibility(model) if plausibility and estimator is not None else None)
+    if check is not None:
+        check.reset()
     step = PositionStep(model, controller, trajectory, steps, estimator, gravity_ff, abort, supervisor, relayed,
-                        plausibility)
+                        check)
     _, answered = closed_loop(sim, sample, step, steps)
     return step.record(answered)

@@ -78,10 +78,10 @@ def offline(name: str, controller: str, duration: float | None = None, gains_fil
                       duration or exp.duration, gravity_ff=bool(values["gravity_feedforward"]),
                       retare_after=float(plan.params["ft_estimator"].get("retare_after", 0.0)),
                       abort=None if observe is None else _watch(observe),
-                      supervisor=supervisor(values, model))
+                      supervisor=supervisor(values, model), plausibility=True)
     # the safety supervisor's transitions (0 in a fault-free run: no false stop)
     out = {"wall_s": time.time() - t0, "cpu_s": time.process_time() - c0, "samples": int(rec.t.size),
-           "supervisor_faults": float(len(rec.detections))}
+           "supervisor_faults": float(len(rec.detections)), "implausible": rec.implausible}
     if rec.detections:
         out["supervisor_first_fault_t"] = float(rec.detections[0][0])
     if isinstance(exp, TorqueExperiment):
