@@ -1,7 +1,7 @@
 """Acceptance of the controllers' safety supervisor under the fault injector's scenarios (issue 11), offline:
 the lockstep twin of arm_sim + fault_injector + ft_estimator + joint_controller
 (:func:`experiments.twin.run` on :class:`experiments.fault_campaign.FaultySim`, the supervisor at the node's
-parameter values); tests/fault_injection/test_lockstep_twin.py shows the DDS run with the injector sends the
+parameter values, ft_estimator's plausibility at its defaults); tests/fault_injection/test_lockstep_twin.py shows the DDS run with the injector sends the
 twin's commands bit for bit.
 
 Robot and task: the PUMA base-sensor torque loop of puma-fine-triangle (joint 1, its committed gains), the
@@ -59,9 +59,10 @@ def _setup(name="puma-fine-triangle", controller="torque"):
 
 
 def run(faults, duration, overrides=None, gain_fault=None, name="puma-fine-triangle", controller="torque",
-        plausible=False):
+        plausible=True):
     """The twin with ``faults`` (fault_injection scenario entries); ``gain_fault`` = (t, joint, k_int factor)
-    raises a torque loop's gain mid-run. Returns (record, injector steps, period, effort limits)."""
+    raises a torque loop's gain mid-run; ``plausible``: ft_estimator's plausibility at its defaults, as the
+    DDS graph runs it. Returns (record, injector steps, period, effort limits)."""
     from arm_sim.simulator import ArmSimulator
     from experiments import twin
     from experiments.fault_campaign import FaultySim
@@ -180,7 +181,9 @@ def test_plausible_faults_never_latch_a_limit_cycle(key, fault_free):
 def test_a_limit_cycle_at_the_effort_limit_is_caught_within_half_a_second():
     """A torque-loop gain raised 10x at 0.5 s (a mis-set K_int) drives joint 1 into a bang-bang cycle between
     its effort limits; the detector degrades to the outer loop, which ends it."""
-    rec, _, T, limits = run([], ONSET + 2.0, gain_fault=(ONSET, 0, 10.0))
+    # without ft_estimator's plausibility, to isolate the detector: with it the cycle's base wrench leaves the
+    # model envelope and the estimate is marked invalid 0.016 s after the first saturated sample (degraded then)
+    rec, _, T, limits = run([], ONSET + 2.0, gain_fault=(ONSET, 0, 10.0), plausible=False)
     t = rec.t - rec.t[0]
     sat = np.abs(rec.command[:, 0]) >= limits[0] * (1 - 1e-9)
     first = t[np.flatnonzero(sat)[0]]
