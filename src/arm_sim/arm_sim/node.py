@@ -49,7 +49,9 @@ from basesense_ros import messages as m
 from basesense_ros.params import ParamSet
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
+from basesense_ros.stamps import to_ns
 
+FREE_SERVE_PERIODS = 10  # control periods between executor turns in free mode without commands
 LIVE_PREFIXES = ("sensor.", "seed", "surface.", "payload.", "friction.", "effort_limits", "encoder_",
                  "valve.", "publish_ground_truth", "initial_positions")
 
@@ -75,10 +77,12 @@ class ArmSimNode(Node):
         lockstep = self.params["mode"] == "lockstep"
         self.gate = CommandGate(None if lockstep else self.params["command_timeout"],
                                 self.params["refuse_multiple_publishers"], self.sim.sample.time)
+        self._since_turn = FREE_SERVE_PERIODS  # free mode: periods since the last executor turn
         self._awaiting = False  # lockstep: a published sample waits for its command
         self.brakes = False
         self._was_safe: bool | None = None  # what the actuators were last set to
         self._published = (None, None)  # the safety status and publisher count last published
+        self._messages()
         qos = loop_qos()
         self.pub_js = self.create_publisher(JointState, "joint_states", qos)
         self.pub_wrench = self.create_publisher(WrenchStamped, "base_wrench", qos)
@@ -194,13 +198,30 @@ class ArmSimNode(Node):
         self._publish(self.sim.advance(self._zero if self.gate.safe else self.command))
 
     def run_free(self, executor) -> None:
-        """Free-running loop: advance as fast as possible, serving callbacks between periods."""
+        """Free-running loop: advance as fast as possible, serving callbacks between periods.
+
+        While a program publishes on effort_command, one executor turn runs between any two periods
+        (each turn takes one command: they are not left to queue up). Without one, only services,
+        parameters and discovery events are waiting, and a turn (building the wait set of every
+        publisher's and subscription's events, half of a period's CPU time) runs every
+        :data:`FREE_SERVE_PERIODS` periods (a few ms of wall time: services and parameter changes
+        are answered that much later; counted in periods, not wall time, so that the share does not
+        depend on the machine's load)."""
         self.started = True
-        while True:
+        while self.free_period(executor):
+            pass
+
+    def free_period(self, executor) -> bool:
+        """One turn of :meth:`run_free`: an executor turn when one is due, then one control period;
+        False once the context has shut down."""
+        self._since_turn += 1
+        if self.gate.count or self._since_turn >= FREE_SERVE_PERIODS:
+            self._since_turn = 0
             executor.spin_once(timeout_sec=0.0)
             if not self.context.ok():
-                return
-            self._advance_once()
+                return False
+        self._advance_once()
+        return True
 
     # ------------------------------------------------------------ safety
     def _on_matched(self, info) -> None:
@@ -309,29 +330,55 @@ class ArmSimNode(Node):
         return response
 
     # ------------------------------------------------------------ publishing
+    def _messages(self) -> None:
+        """The per-sample messages, built once: each sample sets only its stamp and values."""
+        frame = self.params["sensor.frame"]
+        self._msg_js = JointState(name=list(self.joint_names))
+        self._msg_wrench = WrenchStamped()
+        self._msg_clock = Clock()
+        self._msg_true_js = JointState(name=list(self.joint_names))
+        self._msg_true_wrench = WrenchStamped()
+        self._msg_contact = WrenchStamped()
+        for msg in (self._msg_wrench, self._msg_true_wrench, self._msg_contact):
+            msg.header.frame_id = frame
+        self._msg_frame = frame
+
     def _publish(self, s: Sample) -> None:
         """The sample's joint_states and base_wrench first (the lockstep loop's critical path), then
         /clock and the ground truth."""
         self._awaiting = True
-        stamp = m.to_time(s.time)
-        frame = self.params["sensor.frame"]
-        self.pub_js.publish(m.joint_state(self.joint_names, stamp, s.position, s.velocity, s.effort))
-        self.pub_wrench.publish(m.wrench_stamped(s.wrench, frame, stamp))
-        self.pub_clock.publish(Clock(clock=stamp))
+        ns = to_ns(s.time)
+        if self.params["sensor.frame"] != self._msg_frame:
+            self._messages()
+        js, wrench, clock = self._msg_js, self._msg_wrench, self._msg_clock
+        m.set_stamp(js.header.stamp, ns)
+        js.position, js.velocity, js.effort = m.doubles(s.position), m.doubles(s.velocity), m.doubles(s.effort)
+        self.pub_js.publish(js)
+        m.set_stamp(wrench.header.stamp, ns)
+        _set_wrench(wrench, s.wrench)
+        self.pub_wrench.publish(wrench)
+        m.set_stamp(clock.clock, ns)
+        self.pub_clock.publish(clock)
         if not self.params["publish_ground_truth"]:
             return
         # A ground-truth topic nobody reads is not built (with a volatile QoS a reader that joins
         # later would not get past samples anyway).
         if self.pub_true_js.get_subscription_count():
-            self.pub_true_js.publish(m.joint_state(self.joint_names, stamp, s.true_position,
-                                                   s.true_velocity, s.transmitted))
+            msg = self._msg_true_js
+            m.set_stamp(msg.header.stamp, ns)
+            msg.position, msg.velocity = m.doubles(s.true_position), m.doubles(s.true_velocity)
+            msg.effort = m.doubles(s.transmitted)
+            self.pub_true_js.publish(msg)
         if self.pub_true_acc.get_subscription_count():
             self.pub_true_acc.publish(m.multiarray(s.true_acceleration))
         if self.pub_true_wrench.get_subscription_count():
-            self.pub_true_wrench.publish(m.wrench_stamped(s.true_wrench, frame, stamp))
+            m.set_stamp(self._msg_true_wrench.header.stamp, ns)
+            _set_wrench(self._msg_true_wrench, s.true_wrench)
+            self.pub_true_wrench.publish(self._msg_true_wrench)
         if self.pub_contact.get_subscription_count():
-            self.pub_contact.publish(m.wrench_stamped(np.concatenate([s.contact_force, np.zeros(3)]),
-                                                      frame, stamp))
+            m.set_stamp(self._msg_contact.header.stamp, ns)
+            _set_wrench(self._msg_contact, (*s.contact_force.tolist(), 0.0, 0.0, 0.0))
+            self.pub_contact.publish(self._msg_contact)
 
     def _publish_diagnostics(self) -> None:
         status = DiagnosticStatus(name="arm_sim", hardware_id=self.params["robot"])
@@ -353,6 +400,12 @@ class ArmSimNode(Node):
         msg = DiagnosticArray(status=[status])
         msg.header.stamp = m.to_time(self.sim.sample.time)
         self.pub_diag.publish(msg)
+
+
+def _set_wrench(msg: WrenchStamped, wrench) -> None:
+    """Set ``msg``'s force and torque to ``wrench`` (Fx, Fy, Fz, Mx, My, Mz)."""
+    f, t = msg.wrench.force, msg.wrench.torque
+    f.x, f.y, f.z, t.x, t.y, t.z = wrench.tolist() if isinstance(wrench, np.ndarray) else wrench
 
 
 def main(argv=None) -> int:

@@ -4,6 +4,8 @@ Wrenches are numpy arrays (Fx, Fy, Fz, Mx, My, Mz) in N and N·m; times are seco
 """
 from __future__ import annotations
 
+from array import array
+
 import numpy as np
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
@@ -35,14 +37,26 @@ def stamp_ns(stamp: Time) -> int:
     return stamp.sec * NS + stamp.nanosec
 
 
+def doubles(values) -> array:
+    """``values`` as the array.array('d') a float64[] message field holds: assigned, it is taken as
+    it is, where a list is checked element by element (the bits are the same; this is the fast path
+    of every per-sample message)."""
+    return array("d", np.ascontiguousarray(values, dtype=float).tobytes())
+
+
+def set_stamp(stamp: Time, ns: int) -> None:
+    """Set ``stamp`` (a message's own Time, reused from sample to sample) to integer nanoseconds."""
+    stamp.sec, stamp.nanosec = divmod(int(ns), NS)
+
+
 def joint_state(names, stamp: Time, position=(), velocity=(), effort=()) -> JointState:
     """A sensor_msgs/JointState of ``names`` (empty fields stay empty)."""
     msg = JointState()
     msg.header.stamp = stamp
     msg.name = list(names)
-    msg.position = [float(x) for x in position]
-    msg.velocity = [float(x) for x in velocity]
-    msg.effort = [float(x) for x in effort]
+    msg.position = doubles(position)
+    msg.velocity = doubles(velocity)
+    msg.effort = doubles(effort)
     return msg
 
 
@@ -65,7 +79,7 @@ def wrench_array(msg: WrenchStamped) -> np.ndarray:
 def multiarray(values, label: str = "joints") -> Float64MultiArray:
     """A one-dimensional std_msgs/Float64MultiArray of ``values``, its dimension labelled ``label``."""
     msg = Float64MultiArray()
-    data = [float(x) for x in values]
+    data = doubles(values)
     msg.layout.dim = [MultiArrayDimension(label=label, size=len(data), stride=len(data))]
     msg.data = data
     return msg
