@@ -85,16 +85,26 @@ def multiarray(values, label: str = "joints") -> Float64MultiArray:
     return msg
 
 
+_SELECTIONS: dict[tuple, np.ndarray] = {}  # (msg names, wanted names) -> indices; a graph has a few
+
+
 def select(msg: JointState, field: str, names: list[str]) -> np.ndarray:
     """``field`` ('position', 'velocity' or 'effort') of ``msg`` for ``names``, matched by name.
 
-    Raises ValueError naming the missing joints or the short field.
+    Raises ValueError naming the missing joints or the short field. The name matching is done once
+    per pair of name lists (every sample of a stream carries the same names).
     """
-    index = {n: i for i, n in enumerate(msg.name)}
-    missing = [n for n in names if n not in index]
-    if missing:
-        raise ValueError(f"joint_states lacks joints {missing} (it has {list(msg.name)})")
+    key = (tuple(msg.name), tuple(names))
+    indices = _SELECTIONS.get(key)
+    if indices is None:
+        index = {n: i for i, n in enumerate(msg.name)}
+        missing = [n for n in names if n not in index]
+        if missing:
+            raise ValueError(f"joint_states lacks joints {missing} (it has {list(msg.name)})")
+        indices = np.array([index[n] for n in names], dtype=np.intp)
+        if len(_SELECTIONS) < 256:
+            _SELECTIONS[key] = indices
     values = getattr(msg, field)
     if len(values) != len(msg.name):
         raise ValueError(f"joint_states.{field} has {len(values)} values for {len(msg.name)} names")
-    return np.array([values[index[n]] for n in names], dtype=float)
+    return np.asarray(values, dtype=float)[indices]

@@ -120,6 +120,8 @@ class JointControllerNode(Node):
         self.base = None
         self.last_stamp = None  # ns, last sample answered
         self.lockstep = Lockstep([ESTIMATE])
+        self._estimate_uses = None  # controller.needs_estimate the two below were worked out for
+        self._estimate_need, self._estimate_index = [], []
         self.answered = 0
         self.dropped = 0
         self.timeouts = 0
@@ -223,7 +225,12 @@ class JointControllerNode(Node):
 
     def _on_estimate(self, msg: JointState) -> None:
         stamp = m.stamp_ns(msg.header.stamp)
-        need = [n for n, u in zip(self.names, self.controller.needs_estimate) if u]
+        uses = tuple(self.controller.needs_estimate)
+        if uses != self._estimate_uses:  # which joints use it: worked out once per controller set-up
+            self._estimate_uses = uses
+            self._estimate_need = [n for n, u in zip(self.names, uses) if u]
+            self._estimate_index = [self.names.index(n) for n in self._estimate_need]
+        need = self._estimate_need
         if not need:
             return  # nobody uses it
         try:
@@ -232,7 +239,7 @@ class JointControllerNode(Node):
             self._warn(f"dropped estimated_joint_torque at {stamp * 1e-9:.6f} s: {err}")
             return
         est = np.full(len(self.names), np.nan)
-        est[[self.names.index(n) for n in need]] = part
+        est[self._estimate_index] = part
         self._step(ESTIMATE, stamp, self.lockstep.offer(ESTIMATE, stamp, est, time.monotonic()))
 
     def _step(self, topic: str, stamp: int, step) -> None:
