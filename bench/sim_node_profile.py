@@ -49,21 +49,29 @@ def periods(node, executor, n: int) -> None:
 
 
 def instructions(args) -> int:
-    counts = []
-    for n in (0, args.periods):
-        with tempfile.TemporaryDirectory() as tmp:
-            out = os.path.join(tmp, "cg.out")
-            cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", sys.executable, __file__,
-                   "--robot", args.robot, "--periods", str(n), "--plain"]
-            res = subprocess.run(cmd, capture_output=True, text=True)
-            total = re.search(r"Collected : (\d+)", res.stderr)
-            if res.returncode != 0 or total is None:
-                print(res.stderr[-2000:], file=sys.stderr)
-                return 1
-            counts.append(int(total.group(1)))
-    per = (counts[1] - counts[0]) / args.periods
-    print(f"callgrind: {per / 1e6:.2f} M instructions per free-running arm_sim period "
-          f"({args.robot}, {args.periods} periods; set-up alone {counts[0] / 1e9:.2f} G)")
+    """Instructions per period: this script under callgrind with instrumentation off through the
+    set-up, switched on (callgrind_control) for the periods alone."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out, ready, go, done = (os.path.join(tmp, f) for f in ("cg.out", "ready", "go", "done"))
+        cmd = ["valgrind", "--tool=callgrind", "--instr-atstart=no", f"--callgrind-out-file={out}",
+               sys.executable, __file__, "--robot", args.robot, "--periods", str(args.periods), "--plain",
+               "--handshake", tmp]
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        while not os.path.exists(ready) and proc.poll() is None:
+            time.sleep(0.5)
+        subprocess.run(["callgrind_control", "-i", "on", str(proc.pid)], check=True, capture_output=True)
+        open(go, "w").close()
+        while not os.path.exists(done) and proc.poll() is None:
+            time.sleep(0.5)
+        subprocess.run(["callgrind_control", "-i", "off", str(proc.pid)], check=True, capture_output=True)
+        _, err = proc.communicate()
+        total = re.search(r"Collected : (\d+)", err)
+        if proc.returncode != 0 or total is None:
+            print(err[-2000:], file=sys.stderr)
+            return 1
+    per = int(total.group(1)) / args.periods
+    print(f"callgrind: {per / 1e6:.3f} M instructions per free-running arm_sim period "
+          f"({args.robot}, {args.periods} periods)")
     return 0
 
 
@@ -73,6 +81,7 @@ def main() -> int:
     parser.add_argument("--periods", type=int, default=2000)
     parser.add_argument("--instructions", action="store_true", help="callgrind instruction counts")
     parser.add_argument("--plain", action="store_true", help=argparse.SUPPRESS)  # run, no report
+    parser.add_argument("--handshake", help=argparse.SUPPRESS)  # folder of the files --instructions waits on
     parser.add_argument("--top", type=int, default=25)
     args = parser.parse_args()
     if args.instructions:
@@ -80,7 +89,14 @@ def main() -> int:
     node, executor = _node(args.robot)
     periods(node, executor, 20)  # warm caches
     if args.plain:
+        if args.handshake:
+            open(os.path.join(args.handshake, "ready"), "w").close()
+            while not os.path.exists(os.path.join(args.handshake, "go")):
+                time.sleep(0.01)
         periods(node, executor, args.periods)
+        if args.handshake:
+            open(os.path.join(args.handshake, "done"), "w").close()
+            time.sleep(1.0)  # instrumentation is switched off from outside
         return 0
     start, cpu = time.perf_counter(), time.thread_time()
     periods(node, executor, args.periods)
