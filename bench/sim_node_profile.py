@@ -52,7 +52,8 @@ def instructions(args) -> int:
     """Instructions per period: this script under callgrind with instrumentation off through the
     set-up, switched on (callgrind_control) for the periods alone."""
     with tempfile.TemporaryDirectory() as tmp:
-        out, ready, go, done = (os.path.join(tmp, f) for f in ("cg.out", "ready", "go", "done"))
+        ready, go, done = (os.path.join(tmp, f) for f in ("ready", "go", "done"))
+        out = args.keep or os.path.join(tmp, "cg.out")
         cmd = ["valgrind", "--tool=callgrind", "--instr-atstart=no", f"--callgrind-out-file={out}",
                sys.executable, __file__, "--robot", args.robot, "--periods", str(args.periods), "--plain",
                "--handshake", tmp]
@@ -83,6 +84,7 @@ def main() -> int:
     parser.add_argument("--plain", action="store_true", help=argparse.SUPPRESS)  # run, no report
     parser.add_argument("--handshake", help=argparse.SUPPRESS)  # folder of the files --instructions waits on
     parser.add_argument("--top", type=int, default=25)
+    parser.add_argument("--keep", help="--instructions: write callgrind's output file here (for callgrind_annotate)")
     args = parser.parse_args()
     if args.instructions:
         return instructions(args)
