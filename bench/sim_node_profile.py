@@ -20,6 +20,7 @@ import sys
 import tempfile
 import time
 
+import numpy as np
 
 def _node(robot: str):
     import rclpy
@@ -29,11 +30,28 @@ def _node(robot: str):
 
     os.environ.setdefault("ROS_DOMAIN_ID", "93")
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    from std_msgs.msg import Float64MultiArray
+
     rclpy.init(args=["sim_node_profile", "--ros-args", "--params-file", f"config/{robot}.yaml",
-                     "-p", "mode:=free"])
+                     "-p", "mode:=free", "-p", "command_timeout:=10.0"])
     node = ArmSimNode()
     executor = SingleThreadedExecutor()
     executor.add_node(node)
+    # A controller's stand-in in this process: one holding command (gravity at the start pose), so
+    # that the arm is driven (a watchdog stop would brake it: 10x the solver iterations) and the
+    # node takes the executor turn per period that it takes while someone commands it.
+    driver = rclpy.create_node("driver")
+    executor.add_node(driver)
+    pub = driver.create_publisher(Float64MultiArray, "effort_command", 10)
+    hold = node.model.gravity_torque(node.sim.config.initial_positions)
+    end = time.monotonic() + 60
+    while node.gate.count < 1 and time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.05)
+    pub.publish(Float64MultiArray(data=[float(x) for x in hold]))
+    while not np.any(node.command) and time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.05)
+    if not np.any(node.command) or node.gate.safe:
+        raise SystemExit("sim_node_profile: the holding command did not reach the node")
     return node, executor
 
 

@@ -14,6 +14,7 @@ from pathlib import Path
 import pybullet as pb
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from support.dds import NodeProcess, Probe  # noqa: E402
@@ -58,12 +59,19 @@ def library_rate(config: str, periods: int) -> float:
 
 
 def node_rate(config: str, seconds: float, physics_dt: float) -> float:
-    """Physics steps/s of the arm_sim node in free mode, from the sim time its joint_states stamps
+    """Physics steps/s of the arm_sim node in free mode, driven by a holding command, from the sim time its joint_states stamps
     advance per wall second (counting messages would measure this process: a reader starved of CPU
     misses samples the node did publish)."""
     log = Path("/tmp/bench_sim_rate.log")
-    sim = NodeProcess("arm_sim", "arm_sim", ["--ros-args", "--params-file", config, "-p", "mode:=free"], 91, log)
+    sim = NodeProcess("arm_sim", "arm_sim", ["--ros-args", "--params-file", config, "-p", "mode:=free",
+                                             "-p", "command_timeout:=10.0"], 91, log)
     probe = Probe(91)
+    # A controller's stand-in: the gravity torque of the start pose every 20 ms of wall time, so the
+    # arm is driven (not stopped by the watchdog: a braked arm costs the solver 10x the iterations).
+    cfg, model = offline_config(config)
+    hold = Float64MultiArray(data=[float(x) for x in model.gravity_torque(cfg.initial_positions)])
+    pub = probe.node.create_publisher(Float64MultiArray, "effort_command", 10)
+    probe.node.create_timer(0.02, lambda: pub.publish(hold))
     last = []  # (wall, sim time) of the latest sample
     qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
     probe.node.create_subscription(

@@ -198,28 +198,36 @@ class ArmSimNode(Node):
         self._publish(self.sim.advance(self._zero if self.gate.safe else self.command))
 
     def run_free(self, executor) -> None:
-        """Free-running loop: advance as fast as possible, serving callbacks between periods.
+        """Free-running loop: advance as fast as possible with the latest command.
 
-        While a program publishes on effort_command, one executor turn runs between any two periods
-        (each turn takes one command: they are not left to queue up). Without one, only services,
-        parameters and discovery events are waiting, and a turn (building the wait set of every
-        publisher's and subscription's events, half of a period's CPU time) runs every
-        :data:`FREE_SERVE_PERIODS` periods (a few ms of wall time: services and parameter changes
-        are answered that much later; counted in periods, not wall time, so that the share does not
-        depend on the machine's load)."""
+        Each period first takes every effort_command that has arrived, in order, straight from the
+        subscription (the same :meth:`_on_command` the executor would call); an executor turn
+        (building the wait set of every publisher's and subscription's events: most of a period's
+        Python time, and a wait that yields the CPU on a loaded machine) runs every
+        :data:`FREE_SERVE_PERIODS` periods for services, parameters and discovery events, which are
+        answered that many periods later (counted in periods, not wall time, so that the share does
+        not depend on the machine's load)."""
         self.started = True
         while self.free_period(executor):
             pass
 
     def free_period(self, executor) -> bool:
-        """One turn of :meth:`run_free`: an executor turn when one is due, then one control period;
-        False once the context has shut down."""
+        """One turn of :meth:`run_free`; False once the context has shut down."""
+        if not self.context.ok():
+            return False
         self._since_turn += 1
-        if self.gate.count or self._since_turn >= FREE_SERVE_PERIODS:
+        if self._since_turn >= FREE_SERVE_PERIODS:
             self._since_turn = 0
             executor.spin_once(timeout_sec=0.0)
             if not self.context.ok():
                 return False
+        sub = self.sub_command
+        while True:
+            with sub.handle:
+                taken = sub.handle.take_message(sub.msg_type, sub.raw)
+            if taken is None:
+                break
+            self._on_command(taken[0])
         self._advance_once()
         return True
 
