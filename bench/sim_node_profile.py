@@ -28,7 +28,11 @@ def _node(robot: str):
 
     from arm_sim.node import ArmSimNode
 
-    os.environ.setdefault("ROS_DOMAIN_ID", "93")
+    from basesense.ros_env import reserve_domain_id
+
+    global _DOMAIN  # held (a lock file) for the life of this process
+    _DOMAIN = reserve_domain_id()
+    os.environ["ROS_DOMAIN_ID"] = str(_DOMAIN.__enter__().domain_id)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     from std_msgs.msg import Float64MultiArray
 
