@@ -43,7 +43,7 @@ def _twin(plan, scenario: Path, steps: int) -> np.ndarray:
     from experiments.fault_campaign import FaultySim
     from experiments.plan import write_params
     from fault_injection import FaultInjector, load_scenario
-    from joint_controllers.config import joint_configs, offline_values, trajectory_spec
+    from joint_controllers.config import joint_configs, offline_values, supervisor, trajectory_spec
     from joint_controllers.laws import ArmController
     from joint_controllers.trajectories import build
 
@@ -53,8 +53,13 @@ def _twin(plan, scenario: Path, steps: int) -> np.ndarray:
         values, _ = offline_values(str(files["joint_controller"]))
     sim = FaultySim(ArmSimulator(cfg), FaultInjector(load_scenario(scenario)))
     traj = build(trajectory_spec(values), sim.sim.reset(cfg.initial_positions).position, model.joint_names, model)
+    from ft_estimator.plausibility import Plausibility, plausibility_config, plausibility_params
+
+    defaults = {p.name: p.default for p in plausibility_params(model)}  # the ft_estimator node's, as in the plan
     rec = twin.run(sim, model, ArmController(joint_configs(values, model)), traj, steps * cfg.control_period,
-                   gravity_ff=bool(values["gravity_feedforward"]))
+                   gravity_ff=bool(values["gravity_feedforward"]), supervisor=supervisor(values, model),
+                   plausibility=Plausibility(model, plausibility_config(defaults)))
+    print(f"\ntwin: the supervisor's transitions {rec.detections}")
     assert not any(s.dropped for s in sim.steps) and any(s.active for s in sim.steps)
     return rec.command, rec.saturated
 
@@ -74,8 +79,11 @@ def test_lockstep_dds_run_with_the_injector_equals_its_twin(tmp_path, domain):
          "remappings": {"base_wrench": "base_wrench_raw"}},
         {"package": "fault_injection", "executable": "fault_injector", "name": "fault_injector",
          "parameters": {"scenario_file": str(scenario)}},
+        # plausibility off: this test is the injector's determinism against a twin of the bare laws;
+        # with the checks on, the +50 N·m onset and the limit cycle's full-effort swings (105 of 250
+        # samples) are answered with NaN efforts (experiments.twin.run(plausibility=True) mirrors that)
         {"package": "ft_estimator", "executable": "ft_estimator", "name": "ft_estimator",
-         "params_files": [str(files["ft_estimator"])]},
+         "params_files": [str(files["ft_estimator"])], "parameters": {"plausibility.enabled": False}},
         {"package": "joint_controllers", "executable": "joint_controller", "name": "joint_controller",
          "params_files": [str(files["joint_controller"])]}]})
     commands = []

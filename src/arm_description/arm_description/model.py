@@ -182,6 +182,29 @@ class ArmModel:
         self.data = self.model.createData()
         self.floating_data = self.floating.createData()
 
+    def set_payload(self, mass: float, com=(0.0, 0.0, 0.0), frame: str = "tool0") -> None:
+        """The load held by the body carrying ``frame`` as a point mass ``mass`` (kg) at ``com`` (m,
+        ``frame`` axes), in both models; it replaces the previous call's load (0 kg: none). The
+        inertias before the first call are kept, so identified parameters must be applied before it."""
+        if not (np.isfinite(mass) and mass >= 0.0):
+            raise ValueError(f"payload mass must be a finite value >= 0 kg, got {mass}")
+        com = np.asarray(com, dtype=float).reshape(3)
+        if not np.all(np.isfinite(com)):
+            raise ValueError(f"payload com must be three finite values (m), got {com.tolist()}")
+        if not self.model.existFrame(frame):
+            raise ValueError(f"payload frame '{frame}' is not a frame of {self.source}")
+        if getattr(self, "_unloaded", None) is None:
+            self._unloaded = ([pin.Inertia(i) for i in self.model.inertias],
+                              [pin.Inertia(i) for i in self.floating.inertias])
+        for model, saved in zip((self.model, self.floating), self._unloaded):
+            for k, inertia in enumerate(saved):
+                model.inertias[k] = pin.Inertia(inertia)
+        if mass > 0.0:
+            self.add_point_mass(frame, mass, com)
+        else:
+            self.data = self.model.createData()
+            self.floating_data = self.floating.createData()
+
     # ---------------------------------------------------------------- kinematics
     def _sensor_inverse(self) -> pin.SE3:
         # valid after any forward kinematics of self.data (the sensor does not move with q)
@@ -198,6 +221,16 @@ class ArmModel:
             origins.append(sMj.translation.copy())
             axes.append(sMj.rotation @ axis_local)
         return np.array(origins), np.array(axes)
+
+    def body_placements(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rotations (n, 3, 3) and origins (n, 3) of every moving body's frame (the frame of its joint,
+        as in ``joint_frames``) in the sensor frame, for one configuration (Pinocchio; N at once:
+        ``body_placements_batch``)."""
+        pin.forwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
+        pin.updateFramePlacements(self.model, self.data)
+        s_inv = self._sensor_inverse()
+        placements = [s_inv * self.data.oMi[jid] for jid in range(1, self.model.njoints)]
+        return np.array([X.rotation for X in placements]), np.array([X.translation for X in placements])
 
     def _joint_axis(self, jid: int) -> np.ndarray:
         """Unit axis of revolute joint ``jid`` in its own frame (the angular part of its motion subspace)."""
@@ -324,8 +357,10 @@ class ArmModel:
         vf = np.zeros(6 + n) if v is None else np.concatenate([np.zeros(6), np.asarray(v, dtype=float)])
         M = pin.crba(model, data, qf)  # upper triangle filled
         h = pin.nonLinearEffects(model, data, qf, vf)
-        Mjj = np.triu(M[6:, 6:]) + np.triu(M[6:, 6:], 1).T
-        K = np.linalg.solve(Mjj, np.asarray(M[:6, 6:]).T).T  # M_bj M_jj^-1 (M_jj symmetric)
+        Mjj = np.array(M[6:, 6:])
+        lower = np.tril_indices(n, -1)
+        Mjj[lower] = Mjj.T[lower]  # the symmetric lower half
+        K = np.linalg.solve(Mjj, M[:6, 6:].T).T  # M_bj M_jj^-1 (M_jj symmetric)
         return K @ h[6:] - h[:6], K
 
     def reach(self) -> float:

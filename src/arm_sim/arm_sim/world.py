@@ -96,6 +96,7 @@ class ArmWorld:
         self.client = pb.connect(pb.DIRECT)
         # The twin lives in a world of its own that is never stepped: it only answers inverse dynamics.
         self.twin_client = pb.connect(pb.DIRECT)
+        self._gravity = gravity
         for client in (self.client, self.twin_client):
             pb.setGravity(0, 0, -gravity, physicsClientId=client)
         # Residual threshold 0 runs every solver iteration: the stiction motors then hold a joint
@@ -142,7 +143,12 @@ class ArmWorld:
         change needs a fresh body rather than changeDynamics.
         """
         if self.twin is not None:
-            pb.removeBody(self.twin, physicsClientId=self.twin_client)
+            # a world of its own again: removeBody leaves PyBullet's inverse-dynamics cache (keyed by the
+            # body's address) behind, and a new body built where the old one was is answered with the old
+            # masses (seen: a payload attached after a garbage collection ignored); a new server has none
+            pb.disconnect(self.twin_client)
+            self.twin_client = pb.connect(pb.DIRECT)
+            pb.setGravity(0, 0, -self._gravity, physicsClientId=self.twin_client)
         root = ET.fromstring(ET.tostring(self._twin_root))
         link = next(lk for lk in root.findall("link") if lk.get("name") == self._payload_name)
         link.find("inertial/mass").set("value", repr(self.payload_urdf_mass + payload))
@@ -248,9 +254,20 @@ class ArmWorld:
         return StepResult(q=q1, v=v1, a=a, base_wrench=wrench, transmitted=applied + friction,
                           friction=friction, contact_force=force)
 
-    def advance(self, tau: np.ndarray, friction_fn, contact_force_fn=None, need_wrench: bool = True):
+    def link_index(self, name: str) -> int:
+        """PyBullet's index of URDF link ``name`` (cached)."""
+        cache = self.__dict__.setdefault("_link_cache", {})
+        if name not in cache:
+            cache[name] = self._link(name)
+        return cache[name]
+
+    def advance(self, tau: np.ndarray, friction_fn, contact_force_fn=None, need_wrench: bool = True,
+                external=None):
         """:meth:`step` without building its StepResult (the simulator's inner loop): the tuple
-        (q, v, a, base wrench or None, applied actuator torque, friction torque, contact force)."""
+        (q, v, a, base wrench or None, applied actuator torque, friction torque, contact force).
+
+        ``external``: contacts on any link (:class:`arm_sim.contacts.Applied`: link, point and force
+        in the sensor frame) applied during this step, their wrenches added to the base wrench."""
         q, v = self._state or self.state()
         friction_mag = np.asarray(friction_fn(v), dtype=float)
         correction = self._rotor_correction(q, v, tau, friction_mag)
@@ -266,6 +283,11 @@ class ArmWorld:
                 pb.applyExternalForce(self.body, self.tool_link, list(R @ force),
                                       list(R @ point + self._sensor_pos), pb.WORLD_FRAME,
                                       physicsClientId=client)
+        if external:
+            R = self._sensor_rot
+            for c in external:
+                pb.applyExternalForce(self.body, self.link_index(c.link), list(R @ c.force),
+                                      list(R @ c.point + self._sensor_pos), pb.WORLD_FRAME, physicsClientId=client)
         pb.setJointMotorControlArray(self.body, self.joint_index, pb.VELOCITY_CONTROL,
                                      targetVelocities=self._zeros, forces=friction_mag.tolist(),
                                      physicsClientId=client)
@@ -284,4 +306,7 @@ class ArmWorld:
             wrench = -self._twin_id(q, v, a)[:6]
             if contact_force_fn is not None:
                 wrench += np.concatenate([force, _cross(point, force)])
+            if external:
+                for c in external:
+                    wrench += np.concatenate([c.force, _cross(c.point, c.force)])
         return q1, v1, a, wrench, applied, friction, force

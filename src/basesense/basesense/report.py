@@ -87,8 +87,9 @@ def run_section(run: Path, relative_to: Path) -> str:
         for name in ctrl["metrics"]:
             if name not in metric_names:
                 metric_names.append(name)
-    header = "| controller | " + " | ".join(
-        f"{m} [{next(iter(doc['controllers'].values()))['metrics'][m]['unit']}]" for m in metric_names) + " |"
+    unit = {m: next(c["metrics"][m]["unit"] for c in doc["controllers"].values() if m in c["metrics"])
+            for m in metric_names}  # from the first controller that has the metric
+    header = "| controller | " + " | ".join(f"{m} [{unit[m]}]" for m in metric_names) + " |"
     lines += [header, "|" + "---|" * (len(metric_names) + 1)]
     for name, ctrl in doc["controllers"].items():
         cells = []
@@ -106,6 +107,10 @@ def run_section(run: Path, relative_to: Path) -> str:
         for name, value in doc["comparisons"].items():
             theirs = thesis.get("comparisons", {}).get(name)
             lines.append(f"| {name} | {_fmt(value['value'])} {value['unit']} | {_fmt(theirs)} |")
+    for table in doc.get("tables", []):  # extra tables of an experiment (e.g. contact-detection's latencies)
+        lines += ["", f"{table['title']}:", "", "| " + " | ".join(table["header"]) + " |",
+                  "|" + "---|" * len(table["header"])]
+        lines += ["| " + " | ".join(_fmt(c) for c in row) + " |" for row in table["rows"]]
     for other in unfinished_runs(run.parent, run):
         lines += ["", f"A newer run `{other.name}` has no results ({run_status(other)}); not reported."]
     for plot in doc["plots"]:
@@ -119,7 +124,8 @@ def report(runs: list[Path], out: Path | None) -> str:
     base = out.parent if out else Path.cwd()
     text = "# basesense experiment report\n\n" + "\n".join(run_section(r, base) for r in runs)
     if out:
-        out.write_text(text)
+        from basesense_io.outputs import write_text  # temp file + rename: never half a report
+        write_text(out, text)
     return text
 
 

@@ -50,6 +50,7 @@ from arm_description.model import SENSOR_FRAME, ArmModel
 from basesense_ros import messages as m
 from basesense_ros.param_spec import Param
 from basesense_ros.params import ParamSet
+from basesense_ros.payload import apply_payload, changed as payload_changed, payload_params
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
 from basesense_ros.stamp_join import StampJoin
@@ -57,7 +58,7 @@ from ft_estimator.config import EstimatorConfig
 from ft_estimator.differentiation import METHODS, FilterConfig
 from ft_estimator.estimator import TorqueEstimator
 from ft_estimator.identified import load_parameters
-from ft_estimator.modes import MODES
+from ft_estimator.modes import MODES, SampleTerms
 from ft_estimator.plausibility import AXES, Monitor, Plausibility, Verdict, plausibility_config, plausibility_params
 
 ALL = "all"
@@ -94,6 +95,7 @@ def base_params() -> list[Param]:
               unit="s", read_only=True),
         Param("parameters_file", "", "identified parameter YAML (sensor offset/calibration, link "
               "inertias); empty: URDF values, ideal sensor", read_only=True),
+        *payload_params(),  # the accepted payload: in the gravity removal (basesense_ros.payload)
     ]
 
 
@@ -147,6 +149,7 @@ class FtEstimatorNode(Node):
         if self.params["parameters_file"]:
             parameters = load_parameters(self.params["parameters_file"])
         self.estimator = TorqueEstimator(self.model, estimator_config(self.params.values), parameters=parameters)
+        apply_payload(self.model, self.params.values)  # after the identified parameters
         cfg = self.estimator.config
         self.join = StampJoin((WRENCH, JOINT_STATES), int(round(cfg.stamp_tolerance * 1e9)))
         self.malformed = {JOINT_STATES: 0, WRENCH: 0}
@@ -188,6 +191,8 @@ class FtEstimatorNode(Node):
                 return
         config = estimator_config({**self.params.values, **changes})
         config.validate(self.joint_names)  # ValueError -> the reason the change is refused
+        if payload_changed(changes):
+            apply_payload(self.model, {**self.params.values, **changes})
         self.estimator.configure(mode=config.mode, remove_gravity=config.remove_gravity, filter=config.filter,
                                  use_measured_velocity=config.use_measured_velocity,
                                  stamp_tolerance=config.stamp_tolerance)
@@ -257,17 +262,15 @@ class FtEstimatorNode(Node):
             self.origin = stamp
         t = (stamp - self.origin) * 1e-9
         idx = self.estimator.output_index
-        wrench = self.estimator.calibration.apply(sample.values[WRENCH])
-        last = self.estimator.last  # the filter's velocity (and acceleration, dynamic mode) one sample back
-        result = self.monitor.update(t, q, wrench, None if last is None else last.velocity,
-                                     last.acceleration if last is not None and
-                                     self.estimator.config.mode == "dynamic" else None)
-        if not result.ok:  # not fed to the estimator: its filter and tare never see the reading
-            self._implausible(stamp, q[idx], result.failed)
-            return
-        try:
-            est = self.estimator.update(t, q, sample.values[WRENCH], v)
-        except ValueError as err:  # inputs are checked on arrival; kept so that one sample never kills the node
+        try:  # inputs are checked on arrival; kept so that one sample never kills the node
+            wrench = self.estimator.calibration.apply(sample.values[WRENCH])
+            terms = SampleTerms(self.model, q)  # evaluated once for the check and the estimate
+            result = self.monitor.update(t, q, wrench, terms=terms)  # at rest: the same checks as offline
+            if not result.ok:  # not fed to the estimator: its filter and tare never see the reading
+                self._implausible(stamp, q[idx], result.failed)
+                return
+            est = self.estimator.update(t, q, sample.values[WRENCH], v, terms=terms)
+        except ValueError as err:
             self._warn("estimate", f"no estimate for {stamp * 1e-9:.9f} s: {err}")
             return
         self.pub.publish(m.joint_state(self.estimator.output_names, m.time_from_ns(stamp),

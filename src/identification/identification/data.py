@@ -1,6 +1,7 @@
 """Samples for identification: the :class:`Dataset`, CSV files, rosbag2 bags, a :class:`SampleLog` for nodes.
 
-CSV convention (one row per sample, header line, unknown extra columns ignored):
+Files are read through basesense_io (:mod:`basesense_io.samples`, :mod:`basesense_io.bag`): the checks
+and the errors (:class:`basesense_io.InputError`) are those of every command. CSV convention (one row per sample, header line, unknown extra columns ignored):
 
 - ``time``: s;
 - per joint ``<joint>.position`` (rad), optionally ``<joint>.velocity`` (rad/s) and
@@ -132,9 +133,9 @@ def write_csv(path: str | Path, ds: Dataset, extra: dict[str, np.ndarray] | None
 
 # ----------------------------------------------------------------------------------------- bags
 def _typestore():
-    from rosbags.typesys import Stores, get_typestore
+    from basesense_io.bag import jazzy_typestore
 
-    return get_typestore(Stores.ROS2_JAZZY)
+    return jazzy_typestore()
 
 
 def _pick(connections, msgtype: str, topic: str | None, default: str, path) -> list:
