@@ -16,7 +16,9 @@ A sample is plausible when every verdict is. The four checks, in the order they 
   against the last *plausible* sample (a rejected reading never becomes the reference, so a reading
   that jumps back after a fault is not rejected for the jump, and a sustained offset is rejected at
   its onset only). Default, at each sample: the half-width of the arm-motion envelope of the
-  ``model`` check (below) crossed in ``slew_time`` (25 ms): the actuators are taken to need at
+  ``model`` check (below) crossed in ``slew_time`` (25 ms), or in 3 sample periods where that is
+  shorter (a fast loop's zero-order-hold commands step every sample: the PUMA's 1 ms torque loop
+  moves joint 1's torque by up to 20 N·m per sample, fault-free): the actuators are taken to need at
   least that long to go from zero to full effort (a first-order lag of time constant T has its
   steepest slope, full effort / T, at a step: the Titan's servo valve has T = 30 ms; a band-limited
   controller's commands to an electric drive change slower still). A wrench that moves faster did
@@ -85,6 +87,7 @@ UNITS = ("N", "N", "N", "N·m", "N·m", "N·m")
 CHECKS = ("finite", "range", "rate", "model", "torque")
 RANGE_FACTOR = 4.0
 SLEW_TIME = 0.025  # s
+SLEW_SAMPLES = 3  # a drive commanded through a zero-order hold can step every sample: the envelope in 3
 EFFORT_MARGIN = 0.25
 ACCURACY = 0.02
 
@@ -232,8 +235,13 @@ class Plausibility:
         """None when there is no reference yet (first sample) or time did not advance."""
         if self._ref is None or not t > self._ref[0]:
             return None
-        rate = (np.asarray(wrench, dtype=float) - self._ref[1]) / (t - self._ref[0])
-        limit = None if half_width is None else half_width / self.config.slew_time
+        dt = t - self._ref[0]
+        rate = (np.asarray(wrench, dtype=float) - self._ref[1]) / dt
+        # the shorter of slew_time and SLEW_SAMPLES sample periods: a fast (1 ms) torque loop on an
+        # electric drive moves its torque by a fifth of its effort range in one sample (measured on the
+        # PUMA's joint 1 at 1 ms), which 25 ms of slew would reject
+        slew = min(self.config.slew_time, SLEW_SAMPLES * dt)
+        limit = None if half_width is None else half_width / slew
         if self.config.rate is not None:
             given = np.asarray(self.config.rate, dtype=float)
             limit = given if limit is None else np.where(given > 0, given, limit)
