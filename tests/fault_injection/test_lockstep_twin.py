@@ -79,11 +79,9 @@ def test_lockstep_dds_run_with_the_injector_equals_its_twin(tmp_path, domain):
          "remappings": {"base_wrench": "base_wrench_raw"}},
         {"package": "fault_injection", "executable": "fault_injector", "name": "fault_injector",
          "parameters": {"scenario_file": str(scenario)}},
-        # plausibility off: this test is the injector's determinism against a twin of the bare laws;
-        # with the checks on, the +50 N·m onset and the limit cycle's full-effort swings (105 of 250
-        # samples) are answered with NaN efforts (experiments.twin.run(plausibility=True) mirrors that)
+        # the ft_estimator node with its default plausibility checks, as the twin applies them
         {"package": "ft_estimator", "executable": "ft_estimator", "name": "ft_estimator",
-         "params_files": [str(files["ft_estimator"])], "parameters": {"plausibility.enabled": False}},
+         "params_files": [str(files["ft_estimator"])]},
         {"package": "joint_controllers", "executable": "joint_controller", "name": "joint_controller",
          "params_files": [str(files["joint_controller"])]}]})
     commands = []
