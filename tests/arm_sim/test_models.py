@@ -41,6 +41,30 @@ def test_servo_valve_dead_band_and_lag():
     assert ServoValve(np.array([5.0]), np.array([0.0])).step(np.array([-20.0]), 0.001)[0] == -15.0
 
 
+def test_preloaded_valve_starts_holding_the_arm():
+    """valve.preload: the Titan starts held against gravity by the valve (and the commands of the computation
+    delay), so holding the command that produces the gravity torque keeps a frictionless arm at rest; from a
+    zero-torque valve the same arm sags in the first valve time constants."""
+    from experiments.paths import config_root
+
+    frictionless = {f"friction.joint_{i}.model": "none" for i in range(1, 7)}
+    moved = {}
+    for preload in (True, False):
+        cfg, _ = offline_config(str(config_root() / "config" / "titan2.yaml"), **frictionless,
+                                **{"valve.preload": preload, "encoder_resolution": [0.0] * 6})
+        sim = ArmSimulator(cfg)
+        s0 = sim.reset(cfg.initial_positions)
+        if preload:
+            assert np.allclose(cfg.valve.torque, s0.transmitted)
+        hold = cfg.valve.command_for(s0.transmitted)
+        for _ in range(20):
+            s = sim.advance(hold)
+        moved[preload] = float(np.max(np.abs(s.true_position - cfg.initial_positions)))
+        sim.close()
+    assert moved[True] < 1e-6, moved
+    assert moved[False] > 1e-3, moved
+
+
 def test_encoder_quantizes_and_differences():
     enc = Encoder(np.array([0.01, 0.0]))
     q, v = enc.read(np.array([0.0149, 0.123456]), 0.008)

@@ -87,6 +87,9 @@ def robot_params(model: ArmModel) -> list[Param]:
               length=n, unit="N·m"),
         Param("valve.time_constant", [0.0] * n, "servo-valve first-order lag per joint (hydraulic)", 0.0, 10.0,
               length=n, unit="s"),
+        Param("valve.preload", False, "hydraulic: each run (and ~/reset) starts with the valve holding the arm at "
+              "rest against gravity, as under a controller already running; false: from zero torque",
+              read_only=True),
     ]
     for name in names:
         params += [
@@ -106,7 +109,8 @@ def sim_config(values: dict, model: ArmModel, urdf: str) -> SimConfig:
     rotor = np.array([j.rotor_inertia for j in model.joints])
     valve = None
     if values["actuator"] == "hydraulic":
-        valve = ServoValve(np.array(values["valve.dead_band"]), np.array(values["valve.time_constant"]))
+        valve = ServoValve(np.array(values["valve.dead_band"]), np.array(values["valve.time_constant"]),
+                           bool(values["valve.preload"]))
     surface = Surface(np.array(values["surface.point"]), np.array(values["surface.normal"]),
                       values["surface.stiffness"], values["surface.damping"], values["surface.enabled"])
     sensor = SensorModel(noise_sigma=np.array(values["sensor.noise_sigma"]),

@@ -120,13 +120,17 @@ class ArmSimulator:
         self.world.set_payload(cfg.payload_mass)
         self.encoder.reset()
         cfg.sensor.reset()
-        if cfg.valve is not None:
-            cfg.valve.reset()
         self.step_count = 0
         self._queue = deque([np.zeros(self.n)] * cfg.command_delay)
         self._actuator = np.zeros(self.n)
         q, v = self.world.state()
         result = self.world.step_static(q)
+        if cfg.valve is not None:
+            cfg.valve.reset(result.transmitted)
+            if cfg.valve.preload:  # held by a running controller (arm_sim.hydraulics)
+                hold = np.clip(cfg.valve.command_for(result.transmitted), -cfg.effort_limit, cfg.effort_limit)
+                self._queue = deque([hold.copy() for _ in range(cfg.command_delay)])
+                self._actuator = cfg.valve.torque.copy()
         cfg.sensor.filter(result.base_wrench, 0.0)
         self._sample = self._make_sample(result)
         return self._sample

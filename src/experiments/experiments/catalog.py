@@ -68,6 +68,7 @@ class TrackingExperiment:
     cartesian: dict | None = None  # {"frame": "tool0", "radius": m} for circle experiments
     topics: list[str] = field(default_factory=lambda: list(RECORDED))
     measure_from: float = 0.0  # s of sim time: the tracking measures count from here (a settling hold before)
+    sim_file: str = ""  # arm_sim params file relative to the checkout (default config/<robot>.yaml)
 
     def skip(self, t: np.ndarray) -> int:
         """Samples of ``t`` (s from the first sample) before ``measure_from``: left out of the measures."""
@@ -78,7 +79,8 @@ class TrackingExperiment:
         overrides), ft_estimator and joint_controller (the gains file section plus the trajectory and the
         controller's overrides), all read from the checkout at ``root``."""
         variant = dict(self.laws[controller])
-        sim = merge(load_params(root / "config" / f"{robot}.yaml", "arm_sim"),
+        sim_file = self.sim_file if self.sim_file and robot == self.robot else f"config/{robot}.yaml"
+        sim = merge(load_params(root / sim_file, "arm_sim"),
                     {"mode": "lockstep", "autostart": False, "seed": seed, **self.sim, **variant.pop("arm_sim", {})})
         est = merge({"robot": robot}, self.estimator)
         section = variant.pop("gains_section", "joint_controller")
@@ -142,7 +144,8 @@ class TrackingExperiment:
                 "plots": plot_files,
                 "parameters": {"duration_s": self.duration, "measured_from_s": self.measure_from,
                                "joints": self.joints, "trajectory": self.trajectory,
-                               "laws": self.laws, "gains_file": self.gains_file, "sim_overrides": self.sim,
+                               "laws": self.laws, "gains_file": self.gains_file,
+                               "sim_file": self.sim_file or f"config/{self.robot}.yaml", "sim_overrides": self.sim,
                                "estimator": self.estimator}}
 
     # ---------------------------------------------------------------- cartesian
@@ -219,7 +222,8 @@ class TorqueExperiment(TrackingExperiment):
         return {"controllers": controllers, "thesis": self.thesis, "comparisons": comparisons,
                 "plots": plot_files,
                 "parameters": {"duration_s": self.duration, "joints": self.joints, "trajectory": self.trajectory,
-                               "laws": self.laws, "gains_file": self.gains_file, "sim_overrides": self.sim,
+                               "laws": self.laws, "gains_file": self.gains_file,
+                               "sim_file": self.sim_file or f"config/{self.robot}.yaml", "sim_overrides": self.sim,
                                "estimator": self.estimator}}
 
 

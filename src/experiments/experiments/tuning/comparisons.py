@@ -43,6 +43,12 @@ class Experiment:
     sim_overrides: tuple[tuple[str, object], ...] = ()  # arm_sim parameters the experiment changes
     out_name: str = ""  # file stem in config/controllers (default <robot>_<name>)
     used_by: tuple[str, ...] = ()  # basesense experiments that load the file
+    sim_file: str = ""  # arm_sim params file relative to the config root (default config/<robot>.yaml)
+
+    @property
+    def sim_params(self) -> str:
+        """The arm_sim params file the comparison runs on, relative to the config root."""
+        return self.sim_file or f"config/{self.robot}.yaml"
 
     @property
     def joint(self) -> str:

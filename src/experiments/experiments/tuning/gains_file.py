@@ -173,7 +173,9 @@ def header(tuning: Tuning) -> list[str]:
     if e.used_by:
         lines.append(f"# Used by: basesense experiment {', '.join(e.used_by)}.")
     if s.sim_overrides:
-        lines.append(f"# arm_sim: config/{e.robot}.yaml with {s.sim_overrides} -- run the sim with the same.")
+        lines.append(f"# arm_sim: {e.sim_params} with {s.sim_overrides} -- run the sim with the same.")
+    elif e.sim_file:
+        lines.append(f"# arm_sim: {e.sim_params} -- run the sim with the same.")
     lines += [
         "# Procedure (experiments.tuning): shared outer loop Kp = J_eff w^2, Kd = 2 zeta J_eff w,",
         "# zeta = 0.7, w = largest frequency with phase margin >= 30 deg and gain margin >= 2 on the",

@@ -158,14 +158,15 @@ def _amplitudes(experiment: Experiment, model, q0, joints) -> dict[int, float]:
 def make_setup(experiment: Experiment, period: float | None = None, design_period: float | None = None,
                sim_params: str | None = None, joint: str | None = None,
                sim_overrides: dict | None = None) -> Setup:
-    """The Setup of ``experiment``: the simulator from ``sim_params`` (default config/<robot>.yaml) with the
+    """The Setup of ``experiment``: the simulator from ``sim_params`` (default the experiment's, config/<robot>.yaml
+    unless it names another) with the
     experiment's and the given overrides, the shared outer loop designed at ``design_period`` (default the control
     period) and q0, and the motion's amplitude and frequency; ``joint`` moves a one-joint experiment to another
     joint."""
     from arm_sim.config import offline_config
     from arm_sim.simulator import ArmSimulator
 
-    sim_params = sim_params or str(config_root() / "config" / f"{experiment.robot}.yaml")
+    sim_params = sim_params or str(config_root() / experiment.sim_params)
     overrides = dict(experiment.sim_overrides)
     overrides.update(sim_overrides or {})
     if period is not None:
