@@ -38,7 +38,9 @@ def run_section(run: Path, relative_to: Path) -> str:
     thesis = doc.get("thesis", {})
     thesis_ctrl = thesis.get("controllers", {})
     lines = [f"## {doc['experiment']}", "", doc["description"], "",
-             f"Run `{run.name}`: robot {doc['robot']}, seed {doc['seed']}, code {doc['code_version']}, "
+             f"Run `{run.name}`: robot {doc['robot']}"
+             + (f" (arm_sim {doc['parameters']['sim_file']})" if doc.get("parameters", {}).get("sim_file") else "")
+             + f", seed {doc['seed']}, code {doc['code_version']}, "
              f"{doc['wall_time_s']:.0f} s wall time. Thesis: {thesis.get('source', 'no numbers given')}.", ""]
     metric_names = []
     for ctrl in doc["controllers"].values():

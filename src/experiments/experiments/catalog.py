@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from experiments.tuning import EXPERIMENTS as TUNING
+from experiments.tuning.comparisons import CALIBRATED_SIM
 
 from . import metrics, plots
 from .force_catalog import FORCE_EXPERIMENTS
@@ -230,6 +231,7 @@ class TorqueExperiment(TrackingExperiment):
 DEG = np.pi / 180.0
 PUMA_GAINS = "config/controllers/puma550_table2_1.yaml"
 TITAN_GAINS = "config/controllers/titan2_table2_3.yaml"
+TITAN_CALIBRATED_GAINS = "config/controllers/titan2_calibrated_table2_3.yaml"
 PUMA_LAWS = {"pd": {"controller.joint_1": "pd"}, "pid": {"controller.joint_1": "pid"},
              "torque": {"controller.joint_1": "torque", "outer_loop.joint_1": "pd"}}
 # torque_pd (not in the thesis): the same base-sensor torque loop with the shared PD outer loop, its
@@ -255,13 +257,18 @@ def _triangle(joint: str, amplitude_deg: float, speed_deg_s: float = 0.0, freque
             "trajectory.frequency": [frequency]}
 
 
-def _titan_triangle(amplitude_deg: float, table: str, pi: tuple, torque: tuple) -> TrackingExperiment:
+def _titan_triangle(amplitude_deg: float, table: str, pi: tuple, torque: tuple,
+                    calibrated: bool = False) -> TrackingExperiment:
+    """Thesis Table 2.3 or 2.4 on the stand-in (config/titan2.yaml) or, ``calibrated``, on the calibrated
+    stand-in (config/titan2_calibrated.yaml, experiments.titan_calibration) with its own tuned gains."""
+    where = (" -- on the calibrated stand-in (PI fitted to the thesis' PI rows; the base-sensor rows predicted)"
+             if calibrated else "")
     return TrackingExperiment(
-        name=f"titan-triangle-{amplitude_deg:g}",
+        name=f"titan-{'calibrated-' if calibrated else ''}triangle-{amplitude_deg:g}",
         description=f"Titan II joint 3 tracks a {amplitude_deg:g} deg triangular wave at 0.1 Hz: PI vs P + "
-                    f"base-sensor torque loop (thesis {table}), and PD + base-sensor torque loop (torque_pd)",
-        robot="titan2", controllers=TITAN_CONTROLLERS, gains_file=TITAN_GAINS, laws=TITAN_LAWS,
-        sim=_sim("table2_3"),
+                    f"base-sensor torque loop (thesis {table}), and PD + base-sensor torque loop (torque_pd)" + where,
+        robot="titan2", controllers=TITAN_CONTROLLERS, gains_file=TITAN_CALIBRATED_GAINS if calibrated else TITAN_GAINS,
+        laws=TITAN_LAWS, sim=_sim("table2_3"), sim_file=CALIBRATED_SIM if calibrated else "",
         trajectory=_triangle("joint_3", amplitude_deg, frequency=0.1), duration=20.0, joints=["joint_3"],
         thesis={"source": f"{table} (experiment)", "controllers": {
             "pi": {"rms_error": pi[0], "max_error": pi[1]}, "torque": {"rms_error": torque[0], "max_error": torque[1]}},
@@ -334,6 +341,8 @@ CATALOG: dict[str, TrackingExperiment] = {
             comparisons=[("pid_over_torque_radial_rms", "ratio", "pid", "torque")]),
         _titan_triangle(1.5, "Table 2.3", (0.3671, 0.7860), (0.0861, 0.3460)),
         _titan_triangle(0.5, "Table 2.4", (0.1863, 0.4480), (0.0845, 0.2520)),
+        _titan_triangle(1.5, "Table 2.3", (0.3671, 0.7860), (0.0861, 0.3460), calibrated=True),
+        _titan_triangle(0.5, "Table 2.4", (0.1863, 0.4480), (0.0845, 0.2520), calibrated=True),
         TrackingExperiment(
             name="titan-circle",
             description="Titan II joints 2-3 draw a 15 mm radius circle at 0.166 rev/min: PI vs P + base-sensor "

@@ -57,6 +57,7 @@ GRID = {"friction_scale": (0.15, 0.22, 0.3), "time_constant": (0.015, 0.03, 0.06
 POINTS = [(f, 0.03) for f in GRID["friction_scale"]] + [(0.22, t) for t in GRID["time_constant"] if t != 0.03]
 BASE_SIM = "config/titan2.yaml"
 OUT_SIM = "config/titan2_calibrated.yaml"
+FIT_RECORD = "config/titan2_calibrated.fit.yaml"  # every point's measures, residuals and the choice
 COUNT = 0.087  # deg, the thesis' resolver quantum
 ENCODER = math.radians(COUNT)
 
@@ -252,6 +253,27 @@ def write_config(point: dict, points: dict, out: Path, base: Path, command: str)
     return out
 
 
+def write_record(key: str, points: dict, out: Path, command: str) -> Path:
+    """The fit record (FIT_RECORD): the thesis' PI targets, every point with its measures and residuals, the
+    chosen point and the sensitivity table as text."""
+    import yaml
+
+    def plain(x):
+        if isinstance(x, float):
+            return float(f"{x:.6g}") if math.isfinite(x) else str(x)
+        return x
+
+    doc = {"command": command, "thesis_pi": THESIS_PI, "thesis_torque": THESIS_TORQUE,
+           "time_weight": TIME_WEIGHT, "grid": {k: list(v) for k, v in GRID.items()}, "chosen": key,
+           "points": {k: {**{n: plain(v) for n, v in p.items()},
+                          "residuals": {n: plain(v) for n, v in residuals(pi_measures(p)).items()},
+                          "cost": plain(cost(residuals(pi_measures(p))))} for k, p in points.items()},
+           "sensitivity_table": sensitivity_table(points)}
+    out.write_text("# Fit record of config/titan2_calibrated.yaml (experiments.titan_calibration; not a params "
+                   "file).\n" + yaml.safe_dump(doc, sort_keys=False, allow_unicode=True, width=120))
+    return out
+
+
 def main(argv=None) -> int:
     """``python -m experiments.titan_calibration``: the grid, its residuals, the sensitivity table, the config."""
     from experiments.paths import config_root
@@ -272,7 +294,8 @@ def main(argv=None) -> int:
     if a.write:
         command = "python -m experiments.titan_calibration " + " ".join(argv if argv is not None else sys.argv[1:])
         out = write_config(point, points, config_root() / OUT_SIM, config_root() / BASE_SIM, command)
-        print(f"\nwrote {out}")
+        record = write_record(key, points, config_root() / FIT_RECORD, command)
+        print(f"\nwrote {out} and {record}")
     return 0
 
 

@@ -3,7 +3,7 @@ motion, the simulator overrides and the durations of each thesis comparison (:da
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -139,6 +139,16 @@ EXPERIMENTS: dict[str, Experiment] = {e.name: e for e in [
                     "base-sensor torque loop",
         out_name="puma550_torque_tracking", used_by=("puma-torque-tracking",)),
 ]}
+
+
+# The calibrated Titan stand-in (config/titan2_calibrated.yaml, experiments.titan_calibration): the same
+# comparison on it, its gains in their own file
+CALIBRATED_SIM = "config/titan2_calibrated.yaml"
+EXPERIMENTS["table2_3_calibrated"] = replace(
+    EXPERIMENTS["table2_3"], name="table2_3_calibrated", sim_file=CALIBRATED_SIM,
+    description=EXPERIMENTS["table2_3"].description + " -- on the calibrated stand-in (" + CALIBRATED_SIM + ")",
+    out_name="titan2_calibrated_table2_3",
+    used_by=("titan-calibrated-triangle-1.5", "titan-calibrated-triangle-0.5"))
 
 
 DEFAULT_EXPERIMENT = {"puma550": "table2_1", "titan2": "table2_3"}
