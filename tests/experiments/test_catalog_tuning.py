@@ -31,6 +31,7 @@ def test_catalog_matches_the_tuning(tuning_name, name):
     tuned, exp = EXPERIMENTS[tuning_name], CATALOG[name]
     assert exp.robot == tuned.robot
     assert Path(exp.gains_file).stem == tuned.stem, "the catalog loads the file this tuning writes"
+    assert (exp.sim_file or f"config/{exp.robot}.yaml") == tuned.sim_params, "the arm_sim file the gains were tuned on"
     for key, value in tuned.sim_overrides:
         assert exp.sim.get(key) == value, f"{name}: arm_sim {key} differs from the tuning's"
     where = sections(tuned)
