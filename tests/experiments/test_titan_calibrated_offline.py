@@ -47,17 +47,19 @@ def test_calibrated_pi_against_the_thesis(measured, name):
     if name == "titan-calibrated-triangle-1.5":
         assert abs(rel(pi["rms_error"], rms)) <= 0.15, (pi["rms_error"], rms)
     else:
-        # SHORTFALL (documented in config/titan2_calibrated.fit.yaml): no point of the grid brings both RMS within
-        # 15 %: the 0.5 deg RMS grows faster with the friction than the 1.5 deg one (0.5 deg: +33 % at friction
-        # scale 0.22 where 1.5 deg is -15 %; at 0.15: -22 % and -36 %). Bound: the value of the fit's point.
-        assert abs(rel(pi["rms_error"], rms)) <= 0.40, (pi["rms_error"], rms)
+        # SHORTFALL: the 0.5 deg PI RMS is 0.2267 deg, +21.7 % (max 0.4081, -8.9 %; 1.5 deg: RMS 0.3428, -6.6 %,
+        # max 0.7769, -1.2 %, runs/titan-calibrated-triangle-*-20261222-0119*). No grid point puts both RMS within
+        # 15 %: the 0.5 deg RMS grows faster with the friction than the 1.5 deg one (fit record
+        # config/titan2_calibrated.fit.yaml; README "The calibrated Titan II stand-in"). Bound: +30 %.
+        assert abs(rel(pi["rms_error"], rms)) <= 0.30, (pi["rms_error"], rms)
 
 
 @pytest.mark.parametrize("name", list(NAMES))
 def test_predicted_base_sensor_improvement(measured, name):
     pi, tq, pd = (measured[(name, c)]["rms_error"] for c in TITAN)
     target = THESIS_IMPROVEMENT[name]
-    # prediction (not fitted): P + base sensor beats PI on the calibrated stand-in, by less than the thesis
-    # measured (see README "The calibrated Titan II stand-in"); the bound is the sign of the result
-    assert improvement(pi, tq) > 10.0, f"P + base sensor {improvement(pi, tq):.1f} % (thesis {target} %)"
+    # prediction (not fitted): P + base sensor beats PI on the calibrated stand-in (measured 31.6 % and 35.1 %),
+    # by less than the thesis' 77 % and 54 %: SHORTFALL, the valve lag (README "The calibrated Titan II
+    # stand-in", sensitivity table); torque_pd meets both (91.2 % and 88.2 %)
+    assert improvement(pi, tq) > 20.0, f"P + base sensor {improvement(pi, tq):.1f} % (thesis {target} %)"
     assert improvement(pi, pd) >= target, f"torque_pd {improvement(pi, pd):.1f} % (thesis {target} %)"
