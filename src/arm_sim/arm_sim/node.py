@@ -224,7 +224,8 @@ class ArmSimNode(Node):
         """After any input of the gate: brakes, power and the safety state follow it."""
         was_safe = self._was_safe
         if self.gate.safe and not was_safe:
-            self.sim.clear_pending()
+            if was_safe is not None:  # at start the queue holds what the reset put there: zeros, or the
+                self.sim.clear_pending()  # commands of a preloaded valve (valve.preload), as in the offline twin
             self.command = self._zero
         if self.gate.safe != was_safe:
             self._apply_brakes()
