@@ -74,13 +74,14 @@ def run_section(run: Path, relative_to: Path) -> str:
     partial = results.partial(doc, _planned_duration(doc["experiment"]))
     thesis = {} if partial else doc.get("thesis", {})
     thesis_ctrl = thesis.get("controllers", {})
+    sim_file = doc.get("parameters", {}).get("sim_file")
     lines = [f"## {doc['experiment']}" + (" (partial run)" if partial else ""), "", doc["description"], ""]
     if partial:
         lines += [f"**Partial run**: {partial}. The thesis' numbers "
                   f"({doc.get('thesis', {}).get('source', 'none given')}) are for the whole experiment and "
                   f"are not shown beside it.", ""]
-    lines += [f"Run `{run.name}`: robot {doc['robot']}, seed {doc['seed']}, code {doc['code_version']}, "
-              f"{doc['wall_time_s']:.0f} s wall time."
+    lines += [f"Run `{run.name}`: robot {doc['robot']}" + (f" (arm_sim {sim_file})" if sim_file else "")
+              + f", seed {doc['seed']}, code {doc['code_version']}, {doc['wall_time_s']:.0f} s wall time."
               + ("" if partial else f" Thesis: {thesis.get('source', 'no numbers given')}."), ""]
     metric_names = []
     for ctrl in doc["controllers"].values():

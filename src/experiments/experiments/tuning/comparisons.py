@@ -3,7 +3,7 @@ motion, the simulator overrides and the durations of each thesis comparison (:da
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -43,6 +43,12 @@ class Experiment:
     sim_overrides: tuple[tuple[str, object], ...] = ()  # arm_sim parameters the experiment changes
     out_name: str = ""  # file stem in config/controllers (default <robot>_<name>)
     used_by: tuple[str, ...] = ()  # basesense experiments that load the file
+    sim_file: str = ""  # arm_sim params file relative to the config root (default config/<robot>.yaml)
+
+    @property
+    def sim_params(self) -> str:
+        """The arm_sim params file the comparison runs on, relative to the config root."""
+        return self.sim_file or f"config/{self.robot}.yaml"
 
     @property
     def joint(self) -> str:
@@ -133,6 +139,16 @@ EXPERIMENTS: dict[str, Experiment] = {e.name: e for e in [
                     "base-sensor torque loop",
         out_name="puma550_torque_tracking", used_by=("puma-torque-tracking",)),
 ]}
+
+
+# The calibrated Titan stand-in (config/titan2_calibrated.yaml, experiments.titan_calibration): the same
+# comparison on it, its gains in their own file
+CALIBRATED_SIM = "config/titan2_calibrated.yaml"
+EXPERIMENTS["table2_3_calibrated"] = replace(
+    EXPERIMENTS["table2_3"], name="table2_3_calibrated", sim_file=CALIBRATED_SIM,
+    description=EXPERIMENTS["table2_3"].description + " -- on the calibrated stand-in (" + CALIBRATED_SIM + ")",
+    out_name="titan2_calibrated_table2_3",
+    used_by=("titan-calibrated-triangle-1.5", "titan-calibrated-triangle-0.5"))
 
 
 DEFAULT_EXPERIMENT = {"puma550": "table2_1", "titan2": "table2_3"}
