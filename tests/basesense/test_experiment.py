@@ -88,7 +88,9 @@ def test_catalog_lists_every_experiment_of_the_issue():
             "titan-triangle-0.5", "titan-circle", "titan-payload"} <= names
     out = subprocess.run([sys.executable, "-m", "basesense.cli", "experiment", "--list"], capture_output=True,
                          text=True, check=True).stdout
-    assert len(out.strip().splitlines()) == len(CATALOG) and "Table 2.1" in out
+    listed = [line.split()[0] for line in out.strip().splitlines()]
+    # the catalog's DDS experiments, then the two offline ones the command runs itself
+    assert listed == [*CATALOG, "contact-detection", "fault-campaign"] and "Table 2.1" in out
 
 
 def test_experiment_errors_name_what_exists(tmp_path):

@@ -35,7 +35,7 @@ def test_check_prints_the_timeline_of_every_shipped_scenario(capsys):
     ("faults: [{class: offset, onset: 1, duration: 1, axis: torque.z}]", "faults[0]: class offset needs size"),
     ("seed: 1\nfaults:\n  - class: spike\n    onset: 1\n    axis: force.z\n    size: 1e7\n",
      "faults[0].size: expected a number, got '1e7' (YAML reads 1e7 as text: write 1.0e+7)"),
-    ("faults: [{class: offset, onset: 1", "not valid YAML at line 1, column 34: expected ',' or '}'"),
+    ("faults: [{class: offset, onset: 1", "line 1, column 34: not valid YAML (expected ',' or '}'"),
 ])
 @pytest.mark.parametrize("command", ["check", "run"])
 def test_a_bad_scenario_is_one_message_naming_the_file_and_key(tmp_path, capsys, text, message, command):

@@ -24,7 +24,8 @@ def _statistics(robot, motion, seed):
 def test_no_false_alarm_in_free_motion(robot):
     """Every position experiment's motion of the arm and a multi-joint motion at 60 deg/s: no detection."""
     motions = [m for m in ct.experiment_motions() if m.robot == robot] + [ct.fast_motion(robot, 60.0)]
-    assert len(motions) == (4 if robot == "puma550" else 5)
+    # every position experiment of the robot (PUMA 3, Titan 4 on the stand-in + 2 calibrated) and the fast one
+    assert len(motions) == (4 if robot == "puma550" else 7) and len({m.name for m in motions}) == len(motions)
     assert motions[-1].max_speed_deg_s == pytest.approx(60.0, rel=0.01)
     worst = {}
     for seed, motion in enumerate(motions, start=100):

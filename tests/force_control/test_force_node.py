@@ -219,6 +219,11 @@ class Rig:
 Q0 = [0.0, 0.0, math.pi / 2, 0.0, 0.0]
 
 
+def still(rig) -> np.ndarray:
+    """The wrench of the arm at rest at Q0 (a zero wrench is implausible: the arm has a weight)."""
+    return rig.node.model.base_wrench(np.array(Q0), np.zeros(len(Q0)), np.zeros(len(Q0)))
+
+
 @pytest.fixture
 def rig(request, monkeypatch):
     from basesense.ros_env import reserve_domain_id
@@ -235,7 +240,7 @@ def rig(request, monkeypatch):
                                   "gains.k_int": 50.0, "hold.at_first_sample": False, "hold.positions": Q0,
                                   "safety.enabled": False, "force.step.time": 0.0}], indirect=True)
 def test_node_answers_each_sample_once_when_all_three_inputs_arrived(rig):
-    w = np.zeros(6)
+    w = still(rig)
     rig.js(0, Q0)
     rig.wrench(0, w)
     rig.spin(0.3)
@@ -286,11 +291,11 @@ def test_node_answers_each_sample_once_when_all_three_inputs_arrived(rig):
                                   "safety.enabled": False}], indirect=True)
 def test_node_a_missing_estimate_times_out_and_time_going_back_restarts_the_tare(rig):
     rig.js(0, Q0)
-    rig.wrench(0, np.zeros(6))
+    rig.wrench(0, still(rig))
     rig.est(0, [0.0] * 5)
     assert rig.answered(1, timeout=60.0), "the first sample builds the session (outer-loop rule)"
     rig.js(1, Q0)
-    rig.wrench(1, np.zeros(6))  # its estimate never comes in time
+    rig.wrench(1, still(rig))  # its estimate never comes in time
     rig.spin(0.1)
     assert len(rig.cmds) == 1
     assert rig.answered(2, timeout=3.0) and rig.node.timeouts == 1
@@ -298,7 +303,7 @@ def test_node_a_missing_estimate_times_out_and_time_going_back_restarts_the_tare
     rig.spin(0.3)
     assert len(rig.cmds) == 2
     rig.js(0, Q0)  # the clock went back (arm_sim ~/reset)
-    rig.wrench(0, np.zeros(6))
+    rig.wrench(0, still(rig))
     rig.est(0, [0.0] * 5)
     assert rig.answered(3, timeout=60.0)
     assert dict(zip(STATE_FIELDS, rig.states[2].data))["phase"] == 0.0, "a new tare"
@@ -362,13 +367,13 @@ def test_node_supervisor_nan_estimates_emergency_stop_rearm_and_safety_state(rig
     value = lambda key: {kv.key: kv.value for kv in states[-1].values}[key] if states else None  # noqa: E731
     for k in range(3):  # tare (2 samples) and the first force sample
         rig.js(k, Q0)
-        rig.wrench(k, np.zeros(6))
+        rig.wrench(k, still(rig))
         rig.est(k, [0.0] * 5)
         assert rig.answered(k + 1, timeout=60.0)
     assert rig.spin_until(lambda: value("state") == "running")
     for k in (3, 4):  # every effort NaN: answered (not dropped), the force law not stepped on them
         rig.js(k, Q0)
-        rig.wrench(k, np.zeros(6))
+        rig.wrench(k, still(rig))
         rig.est(k, [math.nan] * 5)
         assert rig.answered(k + 1)
     assert rig.node.dropped == 0 and all(np.all(np.isfinite(c.data)) for c in rig.cmds)
@@ -382,7 +387,7 @@ def test_node_supervisor_nan_estimates_emergency_stop_rearm_and_safety_state(rig
     assert res.success and "new tare" in res.message
     assert rig.spin_until(lambda: value("state") == "running")
     rig.js(6, Q0)
-    rig.wrench(6, np.zeros(6))
+    rig.wrench(6, still(rig))
     rig.est(6, [0.0] * 5)
     assert rig.answered(7)
     assert dict(zip(STATE_FIELDS, rig.states[6].data))["phase"] == 0.0, "re-armed: a new tare"

@@ -28,7 +28,9 @@ from basesense_ros import messages as m
 from support.dds import Probe, pid_gone
 
 pytestmark = pytest.mark.slow
-MAX_AGE = 0.1  # s, supervisor.max_sample_age (its default)
+MAX_AGE = 0.5  # s, supervisor.max_sample_age: above the graph's own lag under CI load (0.12 s measured
+# in a fresh-clone CI run made the default 0.1 s stop the loop before the fault, as it should on a lagging
+# graph); what is tested is the stop within max_sample_age once the estimator is gone
 PERIOD = 0.02  # s: realtime on a shared 2-core machine lags by 0.1-0.26 s; at 8 ms the PD holds go unstable
 
 

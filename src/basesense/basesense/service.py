@@ -120,6 +120,7 @@ def services(session: RosSession, node: str | None = None) -> dict[str, list[str
 def _not_found(session: RosSession, service: str, timeout: float) -> CommandError:
     from basesense_ros.params import nearest
 
+    _settle(session, max(timeout, 5.0))  # the names offered are those of a settled graph, not a half-discovered one
     known = sorted(services(session))
     near = nearest(service, known)
     hint = (f"; did you mean {near}?" if near else

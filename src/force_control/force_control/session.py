@@ -20,7 +20,7 @@ The torque estimate tau_est is the caller's (over DDS: ft_estimator's ``estimate
 The controllers' safety supervisor (:mod:`joint_controllers.supervisor`, ``SessionConfig.supervisor``)
 guards every sample, the tare phase included: the torque estimate and the base wrench of the sample
 (``missing`` when they never came, ``invalid`` when ft_estimator marked the estimate NaN or the wrench
-fails :attr:`ForceSession.wrench_plausibility`), the sample's age, the joints' limits, the effort
+fails ft_estimator's plausibility checks, :mod:`ft_estimator.plausibility`), the sample's age, the joints' limits, the effort
 saturation of every joint and the held joints' position error. The force task has no law that keeps a
 force without its sensors, so both ``degraded`` and ``stopped`` take the task joints off the force law:
 ``stop_mode = hold`` holds them where the stop began (PD on their hold gains + gravity feed-forward,
@@ -46,6 +46,7 @@ from force_control.cycle import ForceCycle
 from force_control.laws import ForceTask
 from force_control.safety import SafetyLimits
 from joint_controllers.laws import Gains, JointConfig, JointController
+from ft_estimator.plausibility import Plausibility
 from joint_controllers.supervisor import (EST_INVALID, EST_OK, EST_UNUSED, RUNNING, SampleCheck, Supervisor,
                                           SupervisorConfig)
 
@@ -147,10 +148,10 @@ class ForceSession:
                            for j, (kp, kd) in enumerate(config.hold_gains) if j in self.task_joints}
         self.guard = None if config.supervisor is None else Supervisor(
             config.supervisor, model.joint_names, [j.lower for j in model.joints], [j.upper for j in model.joints])
-        #: HOOK for the contact estimate's wrench plausibility (issue 11 item 1: ft_estimator.plausibility,
-        #: not on main yet): ``wrench_plausibility(wrench) -> reason or None``; a reason makes the sample's
-        #: wrench invalid (never used by the force law). None = no check.
-        self.wrench_plausibility = None
+        #: the contact estimate's wrench plausibility, ft_estimator's checks at their defaults
+        #: (:mod:`ft_estimator.plausibility`): an implausible wrench is invalid, never used by the force
+        #: law nor the tare. Supervised sessions only (the unsupervised laws take the caller's inputs).
+        self.plausibility = None if self.guard is None else Plausibility(model)
         self.reset()
 
     def reset(self) -> None:
@@ -166,6 +167,8 @@ class ForceSession:
         self._stop_t = 0.0
         if self.guard is not None:
             self.guard.reset()
+        if self.plausibility is not None:
+            self.plausibility.reset()
 
     @property
     def needs_inputs(self) -> bool:
@@ -208,7 +211,7 @@ class ForceSession:
         g = self.model.gravity_torque(q) if self.config.gravity_feedforward else np.zeros(n)
         k, pre = self.k, self.tare_samples
         now = k * self.config.period if now is None else now
-        if inputs == EST_OK and self.wrench_plausibility is not None and self.wrench_plausibility(wrench):
+        if inputs == EST_OK and self.plausibility is not None and not self.plausibility.update(now, q, wrench).ok:
             inputs = EST_INVALID
         if self.guard is not None:
             st = self.guard.before(SampleCheck(now, inputs if self.needs_inputs else EST_UNUSED, age, q))
