@@ -74,6 +74,18 @@ def test_killed_estimator_never_commands_stale_samples_and_stops(tmp_path, domai
                            durability=DurabilityPolicy.TRANSIENT_LOCAL))
             assert probe.spin_until(lambda: len(answered) > 100, 60), "the loop should run"
             state = lambda: {kv.key: kv.value for kv in safety[-1].values} if safety else {}  # noqa: E731
+            if state().get("state") != "running":
+                # on a loaded machine the first samples can wait for the estimator's discovery longer than
+                # max_sample_age: the supervisor stops on them (a start-up stop, with its reason) until re-armed
+                from std_srvs.srv import Trigger
+
+                assert state().get("trigger") == "stale_sample", state()
+                client = probe.node.create_client(Trigger, "/joint_controller/rearm")
+                assert client.wait_for_service(timeout_sec=10.0)
+                future = client.call_async(Trigger.Request())
+                assert probe.spin_until(future.done, 10) and future.result().success, future.result()
+                assert probe.spin_until(lambda: state().get("state") == "running", 10), state()
+                probe.spin_until(lambda: False, 1.5)  # fresh answers (> 50) after the re-arm
             assert state().get("state") == "running", state()
             before = len(answered)
             os.kill(graph.pids["ft_estimator"], signal.SIGKILL)
