@@ -48,6 +48,17 @@ def test_a_second_publisher_is_an_error_and_commands_are_refused_until_one_is_le
     assert gate.command(1.1) and gate.state == RUNNING
 
 
+def test_a_name_told_after_the_match_changes_the_words_not_the_start_of_the_refusal():
+    gate = CommandGate(0.1)
+    gate.command(0.0)
+    gate.publishers(2, ["/joint_controller", "_NODE_NAMESPACE_UNKNOWN_/_NODE_NAME_UNKNOWN_"], 0.5)
+    assert gate.publishers(2, ["/joint_controller", "/stray"], 0.7), "the new words are a change to publish"
+    assert gate.state == REFUSING and gate.status.since == 0.5
+    assert gate.status.reason.startswith("2 publishers on effort_command (/joint_controller, /stray)")
+    assert not gate.publishers(2, ["/joint_controller", "/stray"], 0.8)
+    assert gate.publishers(3, ["/a", "/b", "/c"], 0.9) and gate.status.since == 0.9
+
+
 def test_without_refusal_several_publishers_are_reported_at_error_and_commands_applied():
     gate = CommandGate(0.1, refuse_multiple=False)
     gate.command(0.0)

@@ -303,7 +303,8 @@ def test_lockstep_refuses_while_two_publish_with_the_safe_effort_then_runs_again
         stray = rig.probe.node.create_publisher(Float64MultiArray, "effort_command", QOS)
         # The refusal starts when DDS reports the match; a message that overtook that report would be
         # taken (its arrival is not ordered with the event's), so the stray starts once it is refused.
-        rig.until(lambda: rig.state()[0] == "refusing")
+        # (and once DDS has told the stray's node name, which may come after its match)
+        rig.until(lambda: rig.state()[0] == "refusing" and "UNKNOWN" not in rig.state()[2])
         timer = rig.probe.node.create_timer(0.02, lambda: stray.publish(Float64MultiArray(data=[-60.0, 0, 0, 0, 0])))
         state, level, reason, values = rig.state()
         assert level == 2 and reason.startswith("2 publishers on effort_command (/probe, /probe)")

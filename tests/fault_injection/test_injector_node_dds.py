@@ -43,7 +43,9 @@ def test_node_relays_as_the_library_and_announces_its_faults(tmp_path, domain):
     injector = FaultInjector(load_scenario(path))
     expect = [injector.step(k * T, w) for k, w in enumerate(wrenches)]
     node = NodeProcess("fault_injection", "fault_injector",
-                       ["--ros-args", "-p", f"scenario_file:={path}"], domain, tmp_path / "injector.log")
+                       ["--ros-args", "-p", f"scenario_file:={path}",
+                        # discovery of the stray's new publisher under CI load can take above the 1 s default
+                        "-p", "stray_match_timeout:=30.0"], domain, tmp_path / "injector.log")
     probe = Probe(domain)
     try:
         out, faults, stray = [], [], []

@@ -33,7 +33,7 @@ to its rated torque and slows a moving joint with it.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 RUNNING, WAITING, REFUSING, STOPPED = "running", "waiting", "refusing", "stopped"
 OK, WARN, ERROR = 0, 1, 2  # diagnostic_msgs/DiagnosticStatus levels
@@ -43,7 +43,8 @@ SAFE_EFFORTS = ("brake", "zero")
 @dataclass(frozen=True)
 class SafetyStatus:
     """The gate's state, its diagnostic ``level`` (0 OK, 1 WARN, 2 ERROR), the ``reason`` in words and
-    ``since`` (s on the arm's clock) when the state or reason last changed."""
+    ``since`` (s on the arm's clock) when the state or reason last changed (not a publisher's name
+    told late)."""
 
     state: str
     level: int
@@ -137,6 +138,11 @@ class CommandGate:
     def publishers(self, count: int, names: list[str], now: float) -> bool:
         """``count`` publishers (named ``names`` where known) on the command topic; True if the status
         changed."""
+        if count == self.count:  # names only (DDS tells a node's name after its match at times): the
+            self.names = list(names)  # status' words change, not when it began
+            since, changed = self._status.since, self._update(now)
+            self._since, self._status = since, replace(self._status, since=since)
+            return changed
         self.count, self.names = count, list(names)
         if count > 1 and self.refuse_multiple and self._state in (RUNNING, WAITING):
             self._state = REFUSING

@@ -32,6 +32,7 @@ Services: ``~/start`` (Trigger, lockstep without autostart), ``~/reset`` (Trigge
 from __future__ import annotations
 
 import sys
+import time
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -55,6 +56,7 @@ from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
 from basesense_ros.stamps import to_ns
 
+UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"  # rmw's node name of a publisher whose participant is not discovered yet
 FREE_SERVE_PERIODS = 10  # control periods between executor turns in free mode without commands
 LIVE_PREFIXES = ("sensor.", "seed", "surface.", "payload.", "friction.", "effort_limits", "encoder_",
                  "valve.", "publish_ground_truth", "initial_positions")
@@ -201,6 +203,8 @@ class ArmSimNode(Node):
         self.started = True
         if self.gate.tick(self.sim.sample.time):
             self._safety_changed()
+        if self.gate.count > 1 and any(UNKNOWN_NODE in n for n in self.gate.names):
+            self._publishers_changed(self.gate.count)  # a name DDS had not told yet, asked again
         self._publish(self.sim.advance(self._zero if self.gate.safe else self.command))
 
     def run_free(self, executor) -> None:
@@ -227,26 +231,47 @@ class ArmSimNode(Node):
             executor.spin_once(timeout_sec=0.0)
             if not self.context.ok():
                 return False
+        self._take_pending()
+        self._advance_once()
+        return True
+
+    def _take_pending(self, received_before: int | None = None):
+        """Every effort_command that has arrived, in order, through :meth:`_on_command`, straight from
+        the subscription; with ``received_before`` (ns, system clock) only those received before it,
+        the first one received later returned untaken (None if there is none)."""
         sub = self.sub_command
         while True:
             with sub.handle:
                 taken = sub.handle.take_message(sub.msg_type, sub.raw)
             if taken is None:
-                break
+                return None
+            if received_before is not None and taken[1]["received_timestamp"] >= received_before:
+                return taken[0]
             self._on_command(taken[0])
-        self._advance_once()
-        return True
 
     # ------------------------------------------------------------ safety
     def _on_matched(self, info) -> None:
         """A publisher on effort_command came or went (``info.current_count`` are matched now)."""
+        self._publishers_changed(info.current_count)
+
+    def _publishers_changed(self, count: int) -> None:
+        """``count`` publishers matched: the gate learns them, named where several (a publisher's node
+        name reaches us after its match, at times: it is asked again every period until known)."""
+        later = None
+        if count <= 1 and self.gate.state == REFUSING:
+            # What has arrived may hold the departed publisher's last commands (DDS keeps a gone writer's
+            # samples): all of it is taken while still refusing, so none of them reaches the actuators
+            # (what arrives from now on, the driver's answers to the samples this publishes, is not).
+            later = self._take_pending(received_before=time.time_ns())
         names = []
-        if info.current_count > 1:
+        if count > 1:
             topic = self.sub_command.topic_name
             names = sorted(f"{p.node_namespace.rstrip('/')}/{p.node_name}"
                            for p in self.get_publishers_info_by_topic(topic))
-        self.gate.publishers(info.current_count, names, self.sim.sample.time)
+        self.gate.publishers(count, names, self.sim.sample.time)
         self._safety_changed()
+        if later is not None:
+            self._on_command(later)
 
     def _apply_brakes(self) -> None:
         on = self.gate.safe and self.params["safe_effort"] == "brake"
