@@ -6,6 +6,7 @@
   <description>ROS glue shared by the basesense nodes: parameter specs, message conversions, QoS, stamp join, lockstep answering, start when connected</description>
   <maintainer email="dev@basesense.invalid">basesense developers</maintainer>
   <license>Apache-2.0</license>
+  <exec_depend>arm_description</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>

@@ -5,6 +5,7 @@ import numpy as np
 
 from arm_description.model import SENSOR_FRAME
 from basesense_ros.param_spec import Param
+from basesense_ros.robot import robot_description_params
 from contact_sensing.detection import DetectorConfig
 from contact_sensing.estimator import REACTIONS, ContactConfig
 from contact_sensing.residual import Band
@@ -20,9 +21,7 @@ def params() -> list[Param]:
     """Every parameter of the contact_estimator node, with its range and unit."""
     c, d, f = ContactConfig(), DetectorConfig(), FilterConfig()
     return [
-        Param("robot", "puma550", "robot name (puma550, titan2) or path to a URDF file with <collision> "
-              "geometry; ignored if robot_description is set", read_only=True),
-        Param("robot_description", "", "URDF XML of the robot; empty: use robot", read_only=True),
+        *robot_description_params(needs="with <collision> geometry"),
         Param("sensor_frame", SENSOR_FRAME, "URDF link at the sensor centre (the wrench's frame)", read_only=True),
         Param("tool_frame", "tool0", "frame of the virtual wrist F/T sensor (contact on the end effector)",
               read_only=True),

@@ -41,11 +41,10 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from arm_description import urdf_path
-from arm_description.model import ArmModel
 from basesense_ros import messages as m
 from basesense_ros.params import ParamSet
 from basesense_ros.qos import loop_qos
+from basesense_ros.robot import load_model
 from basesense_ros.spin import main as spin_main
 from basesense_ros.stamp_join import StampJoin
 from contact_sensing.config import LIVE, band, contact_config, filter_config, params
@@ -68,7 +67,7 @@ class ContactEstimatorNode(Node):
     def __init__(self):
         super().__init__("contact_estimator")
         self.params = ParamSet(self, params(), self._on_change)
-        self.model = self._load_model()
+        self.model = load_model(self.params.values, self.params["sensor_frame"])
         calibration = None
         if self.params["parameters_file"]:
             parameters = load_parameters(self.params["parameters_file"])
@@ -108,12 +107,6 @@ class ContactEstimatorNode(Node):
             f"{self.geometry.end_effector}, threshold {self.estimator.detector.threshold:.2f} (false-alarm rate "
             f"{values['detection.false_alarm_rate']:g}/sample), reaction {values['reaction']}, stop service "
             f"'{values['stop_service'] or 'none'}'")
-
-    def _load_model(self) -> ArmModel:
-        frame = self.params["sensor_frame"]
-        if self.params["robot_description"]:
-            return ArmModel(self.params["robot_description"], frame, source="robot_description")
-        return ArmModel.from_urdf(urdf_path(self.params["robot"]), frame)
 
     # ------------------------------------------------------------ parameters
     def _on_change(self, changes: dict) -> None:

@@ -12,6 +12,7 @@ import math
 import numpy as np
 
 from basesense_ros.param_spec import Param
+from basesense_ros.robot import robot_description_params
 from force_control.contact import DEFAULT_SIGMA, SOLVES, STATIC_MODES, ContactEstimatorConfig
 from force_control.cycle import FORCE_LAWS, THESIS_POLE
 from force_control.laws import POLE_ON, ForceTask
@@ -37,7 +38,7 @@ def _sizes(value):
 def base_params() -> list[Param]:
     """Parameters known before the robot is loaded."""
     return [
-        Param("robot", "puma550", "robot name (puma550, titan2, testarm) or path to a URDF file", read_only=True),
+        *robot_description_params(),
         Param("control_period", 0.008, "control period T of the discrete laws (the simulator's control_period)",
               1e-4, 1.0, unit="s", read_only=True),
         Param("command_delay", 1, "computation delay in periods assumed by the hold joints' outer-loop rule "

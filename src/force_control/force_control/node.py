@@ -57,10 +57,9 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import Trigger
 
-from arm_description import urdf_path
-from arm_description.model import ArmModel
 from basesense_ros import messages as m
 from basesense_ros.lockstep import Lockstep
+from basesense_ros.robot import load_model
 from basesense_ros.params import ParamSet
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
@@ -104,7 +103,7 @@ class ForceControllerNode(Node):
     def __init__(self, **kwargs):
         super().__init__("force_controller", **kwargs)
         self.params = ParamSet(self, fc.base_params(), self._on_change)
-        self.model = ArmModel.from_urdf(urdf_path(self.params["robot"]))
+        self.model = load_model(self.params.values)
         self.params.add(fc.robot_params(self.model))
         self.names = self.model.joint_names
         self.order = list(self.params["joint_order"])

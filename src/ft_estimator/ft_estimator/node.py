@@ -45,13 +45,13 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from arm_description import urdf_path
-from arm_description.model import SENSOR_FRAME, ArmModel
+from arm_description.model import SENSOR_FRAME
 from basesense_ros import messages as m
 from basesense_ros.param_spec import Param
 from basesense_ros.params import ParamSet
 from basesense_ros.payload import apply_payload, changed as payload_changed, payload_params
 from basesense_ros.qos import loop_qos
+from basesense_ros.robot import load_model, robot_description_params
 from basesense_ros.spin import main as spin_main
 from basesense_ros.stamp_join import StampJoin
 from ft_estimator.config import EstimatorConfig
@@ -70,10 +70,7 @@ def base_params() -> list[Param]:
     """Parameters known before the robot is loaded."""
     d = FilterConfig()
     return [
-        Param("robot", "puma550", "robot name (puma550, titan2, testarm) or path to a URDF file; "
-              "ignored if robot_description is set", read_only=True),
-        Param("robot_description", "", "URDF XML of the robot (as robot_state_publisher takes it); "
-              "empty: use robot", read_only=True),
+        *robot_description_params(),
         Param("sensor_frame", SENSOR_FRAME, "URDF link at the sensor centre (the wrench's frame)", read_only=True),
         Param("mode", "static", "static: proximal weights subtracted (exact at rest); tare: thesis "
               "fine-motion form A(q)(W - W_tare); dynamic: full Newton-Euler (eqs 2.7-2.9)", choices=MODES),
@@ -138,7 +135,7 @@ class FtEstimatorNode(Node):
     def __init__(self):
         super().__init__("ft_estimator")
         self.params = ParamSet(self, base_params(), self._on_change)
-        self.model = self._load_model()
+        self.model = load_model(self.params.values, self.params["sensor_frame"])
         self.params.add(joint_params(self.model.joint_names))
         self.params.add(plausibility_params(self.model))
         self.plausibility = Plausibility(self.model, plausibility_config(self.params.values))
@@ -170,12 +167,6 @@ class FtEstimatorNode(Node):
             f"sensor frame {self.params['sensor_frame']}, mode {cfg.mode}, remove_gravity "
             f"{cfg.remove_gravity}, estimating {self.estimator.output_names}, calibration {calibrated}, "
             f"stamp tolerance {cfg.stamp_tolerance * 1e3:.3f} ms")
-
-    def _load_model(self) -> ArmModel:
-        frame = self.params["sensor_frame"]
-        if self.params["robot_description"]:
-            return ArmModel(self.params["robot_description"], frame, source="robot_description")
-        return ArmModel.from_urdf(urdf_path(self.params["robot"]), frame)
 
     # ------------------------------------------------------------ parameters
     def _on_change(self, changes: dict) -> None:

@@ -59,10 +59,9 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from arm_description import urdf_path
-from arm_description.model import ArmModel
 from basesense_ros import messages as m
 from basesense_ros.params import ParamSet
+from basesense_ros.robot import load_model
 from basesense_ros.spin import main as spin_main
 from basesense_ros.stamp_join import StampJoin
 from identification.motion import NS, Plan, Program, Sample, Segment, move_duration
@@ -86,7 +85,7 @@ class IdentificationNode(Node):
         self.params = ParamSet(self, declared_params())
         p = self.params
         self.mode = p["mode"]
-        self.model = ArmModel.from_urdf(urdf_path(p["robot"]), sensor_frame=p["sensor_frame"])
+        self.model = load_model(p.values, p["sensor_frame"])
         self.names = self.model.joint_names
         self.n = len(self.names)
         self.output = Path(p["output"].replace("{mode}", self.mode))

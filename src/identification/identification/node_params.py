@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from basesense_ros.param_spec import Param
+from basesense_ros.robot import robot_description_params
 from identification.pipeline import OptionError, parse_axes
 
 DEG = math.pi / 180.0
@@ -38,7 +39,7 @@ def node_params() -> list[Param]:
     """Every parameter of the identification node, with its default, range and description."""
     P = Param
     return [
-        P("robot", "puma550", "robot name (puma550, titan2, testarm) or path to a URDF file", read_only=True),
+        *robot_description_params(),
         P("sensor_frame", "base_ft_sensor", "URDF link at the sensor centre (the wrench frame)", read_only=True),
         _choices("mode", "mass", "what to identify: mass (static stops, thesis 4.2) or inertial (excitation "
                  "trajectory, thesis 4.3)", MODES),

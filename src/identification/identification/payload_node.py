@@ -36,10 +36,9 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from arm_description import urdf_path
-from arm_description.model import ArmModel
 from basesense_ros import messages as m
 from basesense_ros.param_spec import Param
+from basesense_ros.robot import load_model, robot_description_params
 from basesense_ros.params import ParamSet
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
@@ -53,7 +52,7 @@ NS = 1_000_000_000
 def params() -> list[Param]:
     """The node's parameters."""
     return [
-        Param("robot", "puma550", "robot name (puma550, titan2, testarm) or path to a URDF file", read_only=True),
+        *robot_description_params(),
         Param("frame", "tool0", "frame of the estimated COM (fixed to the last link)", read_only=True),
         Param("rest.time", 0.5, "a rest window: this long with every joint within rest.tolerance", 0.01, 60.0,
               unit="s", read_only=True),
@@ -84,7 +83,7 @@ class PayloadNode(Node):
     def __init__(self):
         super().__init__("payload_estimator")
         self.params = ParamSet(self, params())
-        model = ArmModel.from_urdf(urdf_path(self.params["robot"]))
+        model = load_model(self.params.values)
         self.names = model.joint_names
         try:
             self.rest = RestPayload(model, self.params["frame"], self.params["rest.time"],

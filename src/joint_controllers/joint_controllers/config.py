@@ -12,6 +12,7 @@ import math
 import numpy as np
 
 from basesense_ros.param_spec import Param, flatten
+from basesense_ros.robot import load_model, robot_description_params
 from basesense_ros.payload import payload_params
 from joint_controllers import laws, outer_loop, supervisor as sv
 from joint_controllers.laws import GAIN_RANGES, Gains, JointConfig
@@ -21,7 +22,7 @@ from joint_controllers.trajectories import TYPES, TrajectorySpec
 def base_params() -> list[Param]:
     """Parameters known before the robot is loaded."""
     return [
-        Param("robot", "puma550", "robot name (puma550, titan2, testarm) or path to a URDF file", read_only=True),
+        *robot_description_params(),
         Param("control_period", 0.008, "control period T of the discrete laws (the simulator's control_period)",
               1e-4, 1.0, unit="s"),
         Param("command_delay", 1, "computation delay in periods assumed by the default outer-loop rule "
@@ -221,8 +222,6 @@ def offline_values(params_file: str | None = None, node: str = "joint_controller
     node's specs and defaults; returns (values, model). ValueError with the reason if invalid."""
     import yaml
 
-    from arm_description import urdf_path
-    from arm_description.model import ArmModel
 
     given: dict = {}
     if params_file:
@@ -233,7 +232,7 @@ def offline_values(params_file: str | None = None, node: str = "joint_controller
     given.update(overrides)
     values = {p.name: p.default for p in base_params()}
     values.update({k: v for k, v in given.items() if k in values})
-    model = ArmModel.from_urdf(urdf_path(values["robot"]))
+    model = load_model(values)
     specs = robot_params(model, float(values["control_period"]), int(values["command_delay"]))
     values.update({p.name: p.default for p in specs})
     values.update({k: v for k, v in given.items() if k in values})
