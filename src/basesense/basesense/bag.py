@@ -17,6 +17,7 @@ from pathlib import Path
 
 @dataclass
 class TopicInfo:
+    """One topic of a bag: name, message type, message count, serialization format."""
     name: str
     type: str
     count: int
@@ -25,6 +26,7 @@ class TopicInfo:
 
 @dataclass
 class BagInfo:
+    """What ``basesense bag info`` shows of a bag: its files, size, storage, time span and topics."""
     path: Path
     storage: str
     files: list[str]
@@ -38,9 +40,11 @@ class BagInfo:
 
     @property
     def duration_ns(self) -> int:
+        """Time from the first message to the last (ns); 0 for an empty bag."""
         return max(0, self.end_ns - self.start_ns) if self.message_count else 0
 
     def topic(self, name: str) -> TopicInfo:
+        """The topic named ``name`` (KeyError if the bag has none)."""
         for t in self.topics:
             if t.name == name:
                 return t
@@ -91,6 +95,7 @@ def _stamp(ns: int) -> str:
 
 
 def format_bag_info(info: BagInfo) -> str:
+    """``info`` in the layout of ``ros2 bag info``."""
     lines = [
         f"Files:             {info.files[0] if info.files else ''}",
         *[f"                   {f}" for f in info.files[1:]],
@@ -133,6 +138,7 @@ def _reindex(args: argparse.Namespace) -> int:
 
 
 def add_parser(subparsers) -> None:
+    """The ``bag`` command (info, reindex) on ``subparsers``."""
     parser = subparsers.add_parser("bag", help="inspect and recover rosbag2 bags (like ros2 bag info, reindex)",
                                    description=__doc__,
                                    formatter_class=argparse.RawDescriptionHelpFormatter)

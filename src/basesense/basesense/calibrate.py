@@ -31,6 +31,7 @@ except ImportError:  # pragma: no cover
 
 
 def add_parser(subparsers) -> None:
+    """The ``calibrate`` command on ``subparsers``."""
     p = subparsers.add_parser("calibrate", help="F/T sensor calibration matrix from known loads (App. B)",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--input", required=True, help="load CSV (see above)")
@@ -76,6 +77,8 @@ def read_true_matrix(path) -> list[float]:
 
 
 def run(args) -> int:
+    """Fit the F/T sensor calibration matrix (thesis Appendix B) from the load CSV of ``args`` and write its
+    YAML; the exit status."""
     import numpy as np
     import yaml
 
@@ -126,6 +129,7 @@ def run(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``basesense calibrate`` as a program of its own (``argv`` without the command word); the exit status."""
     parser = argparse.ArgumentParser(prog="basesense")
     sub = parser.add_subparsers(dest="command")
     add_parser(sub)

@@ -86,6 +86,7 @@ def subparsers_of(parser: argparse.ArgumentParser) -> list[tuple[list[str], argp
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``basesense`` argument parser with every command."""
     parser = argparse.ArgumentParser(
         prog="basesense",
         description="basesense: run, launch, inspect and record the ROS 2 node graph "
@@ -100,6 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The ``basesense`` command line: run the command of ``argv``; the exit status (2 for bad input, one line
+    on stderr)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     if getattr(args, "func", None) is None:

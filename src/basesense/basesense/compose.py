@@ -103,6 +103,7 @@ class LoopExecutor:
         return subs
 
     def spin_once(self) -> None:
+        """One turn of the group's executor."""
         import time
 
         from rclpy.subscription import Subscription
@@ -130,10 +131,12 @@ class LoopExecutor:
             self.others.spin_once(timeout_sec=0.0)
 
     def shutdown(self) -> None:
+        """Shut the group's executor down."""
         self.others.shutdown(timeout_sec=1.0)
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the nodes of one ``process:`` group of a graph in this process, on one executor; the exit status."""
     import rclpy
     from rclpy.exceptions import ParameterException
     from rclpy.executors import ExternalShutdownException

@@ -58,6 +58,7 @@ NS = 1_000_000_000
 
 @dataclass
 class Samples:
+    """Paired joint states and base wrenches of a recording, in time order, as the estimator takes them."""
     time: list[str]  # as written to the output
     seconds: np.ndarray  # (N,) s relative to the first sample (exact steps for the filter)
     position: np.ndarray  # (N, n)
@@ -78,6 +79,8 @@ def read_csv(path: Path, joint_names: list[str]) -> Samples:
 
 def read_bag(path: Path, joint_names: list[str], js_topic: str, wrench_topic: str, tolerance: float,
              sensor_frame: str, stderr=sys.stderr) -> Samples:
+    """The samples of a rosbag2 bag: ``js_topic`` and ``wrench_topic`` paired by stamp within ``tolerance`` s
+    (unpaired and malformed messages counted on ``stderr``)."""
     from basesense_io.bag import messages, open_bag, stamp_ns
     from basesense_ros.messages import select
     from basesense_ros.stamp_join import StampJoin
@@ -174,6 +177,7 @@ def screen_samples(estimator, samples: Samples):
 
 
 def write_csv(out, times: list[str], names: list[str], torques: np.ndarray) -> None:
+    """Write the joint torques (N·m), one row per sample: ``time`` then ``<joint>.effort``."""
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(["time"] + [f"{j}.effort" for j in names])
     for t, row in zip(times, torques):
@@ -181,6 +185,8 @@ def write_csv(out, times: list[str], names: list[str], torques: np.ndarray) -> N
 
 
 def run(args: argparse.Namespace) -> int:
+    """Estimate joint torques from the CSV or bag of ``args`` with ft_estimator's offline path; the exit
+    status."""
     from arm_description import urdf_path
     from arm_description.model import ArmModel
     from basesense_io.outputs import atomic_output, check_outputs
@@ -231,6 +237,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def add_parser(subparsers) -> None:
+    """The ``estimate`` command on ``subparsers``."""
     p = subparsers.add_parser(
         "estimate", help="joint torques from a recorded CSV or bag (ft_estimator, offline)",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -262,6 +269,7 @@ def add_parser(subparsers) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``basesense estimate`` as a program of its own; the exit status."""
     parser = argparse.ArgumentParser(prog="basesense")
     add_parser(parser.add_subparsers(dest="command"))
     args = parser.parse_args(["estimate", *(sys.argv[1:] if argv is None else argv)])

@@ -209,6 +209,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def add_parser(subparsers) -> None:
+    """The ``fault`` command (check, run, kill) on ``subparsers``."""
     parser = subparsers.add_parser("fault", help="inject sensor and command faults into a running graph",
                                    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="fault_command", metavar="<check|run|kill>", required=True)

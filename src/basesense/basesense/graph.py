@@ -126,6 +126,7 @@ class NodeSpec:
 
     @property
     def full_name(self) -> str:
+        """The node's fully qualified name, namespace included."""
         return full_node_name(self.name, self.namespace)
 
     def ros_args(self) -> list[str]:
@@ -150,6 +151,8 @@ class NodeSpec:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], base_dir: Path, index: int = 0) -> NodeSpec:
+        """The node at ``nodes[index]`` of a graph file's mapping ``data`` (paths relative to ``base_dir``);
+        CommandError naming the field."""
         where = f"nodes[{index}]"
         if not isinstance(data, Mapping):
             raise CommandError(f"{where} must be a mapping with package, executable, name")
@@ -216,6 +219,7 @@ class Graph:
         return groups
 
     def node(self, name: str) -> NodeSpec:
+        """The node named ``name`` (plain or fully qualified); KeyError if the graph has none."""
         for node in self.nodes:
             if name in (node.name, node.full_name):
                 return node
@@ -224,6 +228,8 @@ class Graph:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], base_dir: Path | str = ".",
                   source: Path | None = None) -> Graph:
+        """The graph of the mapping ``data`` (paths relative to ``base_dir``; ``source`` the file it came
+        from); CommandError naming the field."""
         if not isinstance(data, Mapping):
             raise CommandError("a graph must be a mapping with a 'nodes:' list")
         unknown = set(data) - GRAPH_KEYS
@@ -239,6 +245,7 @@ class Graph:
 
     @classmethod
     def load(cls, path: Path | str) -> Graph:
+        """The graph of the YAML file ``path`` (CommandError naming the file and field if it is not one)."""
         path = Path(path)
         try:
             data = yaml.safe_load(path.read_text())

@@ -68,6 +68,7 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 
 def add_parser(subparsers) -> None:
+    """The ``identify`` command (mass, inertial) on ``subparsers``."""
     parser = subparsers.add_parser(
         "identify", help="identify mass or inertial parameters from base-sensor data",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -207,6 +208,7 @@ def _report(result, args) -> int:
 
 @_errors
 def run_mass(args) -> int:
+    """Mass parameter identification from static stops (thesis 4.2) on the data of ``args``; the exit status."""
     from identification.pipeline import MassOptions, StopGrouping, mass_from_files, parse_axes
 
     model = _load_model(args)
@@ -220,6 +222,8 @@ def run_mass(args) -> int:
 
 @_errors
 def run_inertial(args) -> int:
+    """Inertial parameter identification from an excitation trajectory (thesis 4.3) on the data of ``args``;
+    the exit status."""
     from identification.pipeline import InertialOptions, inertial_from_files
 
     model = _load_model(args)

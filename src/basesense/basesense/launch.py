@@ -73,6 +73,7 @@ class LaunchError(CommandError):
 
 
 def describe_exit(returncode: int | None) -> str:
+    """A process's exit in words (status, or the signal that ended it)."""
     if returncode is None:
         return "still running"
     if returncode < 0:
@@ -220,12 +221,15 @@ class NodeProcess:
 
     @property
     def returncode(self) -> int | None:
+        """The process's exit status, None while it runs."""
         return self.popen.poll()
 
     def alive(self) -> bool:
+        """True while the process runs."""
         return self.popen.poll() is None
 
     def signal(self, signum: int) -> None:
+        """Send ``signum`` to the process if it still runs."""
         if self.popen.poll() is None:
             try:
                 os.kill(self.pid, signum)
@@ -233,6 +237,7 @@ class NodeProcess:
                 pass
 
     def join_output(self, timeout: float = 2.0) -> None:
+        """Wait up to ``timeout`` s for the process's output to be copied to its log."""
         self._pump.join(timeout)
 
     def last_errors(self, lines: int = 3) -> list[str]:
@@ -244,6 +249,7 @@ class NodeProcess:
         return [line for line in text.splitlines() if "[ERROR]" in line or "[FATAL]" in line][-lines:]
 
     def log_tail(self, lines: int = 15) -> str:
+        """The last ``lines`` lines of the process's log ('' if it cannot be read)."""
         try:
             return "\n".join(self.log_path.read_text(errors="replace").splitlines()[-lines:])
         except OSError:
@@ -297,6 +303,7 @@ class LaunchedGraph:
     # -- public API -------------------------------------------------------------------------
     @property
     def pids(self) -> dict[str, int]:
+        """Process id of each node (or composed group) by name."""
         return {name: p.pid for name, p in self.processes.items()}
 
     @property
@@ -305,10 +312,12 @@ class LaunchedGraph:
         return ros_child_env(self.domain_id, self.graph.env)
 
     def log_path(self, name: str) -> Path:
+        """The log file of the process ``name``."""
         return self.processes[name].log_path
 
     def start(self) -> LaunchedGraph:
         # Resolve every executable before starting anything: a typo fails fast, nothing to stop.
+        """Start every process of the graph (each executable resolved first: a typo starts nothing); self."""
         groups = self.graph.processes(self.compose)
         for node in self.graph.nodes:  # a file gone since the graph was read: rclpy's traceback otherwise
             for path in node.params_files:
@@ -456,6 +465,7 @@ class LaunchedGraph:
 
 
 def launch(args: argparse.Namespace) -> int:
+    """Start the graph of ``args`` and supervise it until SIGINT/SIGTERM or a node's exit; the exit status."""
     graph = Graph.load(args.graph)
     stop = threading.Event()
     received: list[int] = []
@@ -493,6 +503,7 @@ def launch(args: argparse.Namespace) -> int:
 
 
 def add_parser(subparsers) -> None:
+    """The ``launch`` command on ``subparsers``."""
     parser = subparsers.add_parser(
         "launch", help="start a graph of nodes from a YAML file (like ros2 launch)",
         description=__doc__ + "\nThe graph file (basesense.graph)\n--------------------------------\n\n"

@@ -80,6 +80,7 @@ def parse_value(text: str):
 
 
 def value_to_python(value) -> Any:
+    """The Python value of an rcl_interfaces ParameterValue (None if not set)."""
     if value.type == NOT_SET:
         return None
     data = getattr(value, _FIELDS[value.type])
@@ -189,17 +190,21 @@ class NodeParameters:
         return self.session.call(future, self.timeout, f"{self.node}/{service}")
 
     def names(self, prefixes: list[str] | None = None) -> list[str]:
+        """The node's parameter names (under ``prefixes`` if given), sorted."""
         result = self._call(self.client.list_parameters(prefixes or [], 0), "list_parameters")
         return sorted(result.result.names)
 
     def values(self, names: list[str]) -> list:
+        """The ParameterValue of each of ``names``."""
         return list(self._call(self.client.get_parameters(names), "get_parameters").values)
 
     def descriptors(self, names: list[str]) -> list:
+        """The ParameterDescriptor of each of ``names``."""
         return list(self._call(self.client.describe_parameters(names),
                                "describe_parameters").descriptors)
 
     def descriptor(self, name: str):
+        """The descriptor of ``name`` (CommandError naming the nearest declared name if there is none)."""
         found = [d for d in self.descriptors([name]) if d.name == name]
         if not found:
             from basesense_ros.params import nearest
@@ -220,6 +225,7 @@ class NodeParameters:
         return [(p.name, r.successful, r.reason) for p, r in zip(params, results)]
 
     def dump(self) -> dict[str, Any]:
+        """Every parameter's value, as ``ros2 param dump`` writes them."""
         names = self.names()
         out = {}
         for name, value in zip(names, self.values(names)):
@@ -388,6 +394,7 @@ VERBS = {"list": _list, "get": _get, "set": _set, "describe": _describe, "dump":
 
 
 def add_parser(subparsers) -> None:
+    """The ``param`` command (list, get, set, describe, dump, load) on ``subparsers``."""
     parser = subparsers.add_parser(
         "param", help="list, get, set, describe, dump, load a node's parameters (like ros2 param)",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -40,10 +40,12 @@ PRIMITIVE_TYPES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8"
 
 
 def default_bag_name() -> str:
+    """``rosbag2_<date>-<time>``, the default bag name of ``ros2 bag record``."""
     return _dt.datetime.now().strftime("rosbag2_%Y_%m_%d-%H_%M_%S")
 
 
 def check_new_bag_path(path: Path | str) -> Path:
+    """``path`` as a Path if nothing is there yet (a recording never overwrites), else CommandError."""
     path = Path(path)
     if path.exists():
         raise CommandError(f"bag path {str(path)!r} already exists; choose another -o/--output "
@@ -178,6 +180,7 @@ class Recorder:
 
     @property
     def message_count(self) -> int:
+        """Messages written so far, all topics."""
         return sum(self.counts.values())
 
     @property
@@ -186,6 +189,7 @@ class Recorder:
         return [t for t in (self.topics or []) if t not in self.connections]
 
     def open(self) -> None:
+        """Create the bag's writer (MCAP or SQLite 3) at the new path."""
         from rosbags.rosbag2 import StoragePlugin, Writer
         from rosbags.rosbag2.errors import WriterError
 
@@ -257,6 +261,7 @@ class Recorder:
         self.session.spin_for(seconds)
 
     def close(self) -> None:
+        """Stop subscribing and close the bag with its metadata (a bag then reads without reindex)."""
         if self.writer is not None:
             for sub in self._subscriptions:
                 self.session.node.destroy_subscription(sub)
@@ -266,6 +271,7 @@ class Recorder:
 
 
 def record(args: argparse.Namespace) -> int:
+    """Record the topics of ``args`` into a new bag until SIGINT/SIGTERM; the exit status."""
     if not args.all and not args.topics:
         raise CommandError("name the topics to record, or give --all")
     path = check_new_bag_path(args.output or default_bag_name())
@@ -322,6 +328,7 @@ def record(args: argparse.Namespace) -> int:
 
 
 def add_parser(subparsers) -> None:
+    """The ``record`` command on ``subparsers``."""
     parser = subparsers.add_parser(
         "record", help="record topics to a rosbag2 bag (like ros2 bag record)",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -70,6 +70,8 @@ def _fmt(value) -> str:
 
 
 def run_section(run: Path, relative_to: Path) -> str:
+    """The markdown section of one run folder: its metrics beside the thesis' (plots linked relative to
+    ``relative_to``)."""
     doc = results.load(run / "results.json")
     partial = results.partial(doc, _planned_duration(doc["experiment"]))
     thesis = {} if partial else doc.get("thesis", {})
@@ -120,6 +122,7 @@ def run_section(run: Path, relative_to: Path) -> str:
 
 
 def report(runs: list[Path], out: Path | None) -> str:
+    """The markdown report of ``runs``, written to ``out`` if given; the text."""
     if not runs:
         raise CommandError("no experiment runs found (run `basesense experiment <name>` first)")
     base = out.parent if out else Path.cwd()
@@ -152,6 +155,7 @@ def _cli(args: argparse.Namespace) -> int:
 
 
 def add_parser(subparsers) -> None:
+    """The ``report`` command on ``subparsers``."""
     p = subparsers.add_parser("report", help="markdown report of experiment runs beside the thesis' numbers",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("runs", nargs="*", help="run folders (default: the newest run of each experiment in runs/)")

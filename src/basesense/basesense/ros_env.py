@@ -60,9 +60,11 @@ class DomainReservation:
 
     @property
     def locked(self) -> bool:
+        """True while this process holds the lock."""
         return self._fd is not None
 
     def release(self) -> None:
+        """Release the lock (idempotent)."""
         if self._fd is not None:
             os.close(self._fd)  # closing drops the flock
             self._fd = None
@@ -133,6 +135,7 @@ def full_node_name(name: str, namespace: str = "") -> str:
 
 
 def full_topic_name(topic: str) -> str:
+    """``topic`` with its leading slash."""
     return topic if topic.startswith("/") else "/" + topic
 
 
@@ -180,6 +183,7 @@ class RosSession:
         self.close()
 
     def close(self) -> None:
+        """Shut the session's executor, node and context down."""
         import rclpy
 
         if self.executor is not None:
@@ -194,9 +198,11 @@ class RosSession:
 
     # -- spinning ---------------------------------------------------------------------------
     def spin_once(self, timeout: float = 0.05) -> None:
+        """One executor turn, waiting up to ``timeout`` s."""
         self.executor.spin_once(timeout_sec=timeout)
 
     def spin_for(self, seconds: float) -> None:
+        """Spin the executor for ``seconds`` s."""
         end = time.monotonic() + seconds
         while (left := end - time.monotonic()) > 0:
             self.executor.spin_once(timeout_sec=min(left, 0.05))
@@ -260,4 +266,5 @@ class RosSession:
             self.executor.spin_once(timeout_sec=0.05)
 
     def topic_types(self) -> dict[str, list[str]]:
+        """Every topic of the graph with its types."""
         return dict(self.node.get_topic_names_and_types())

@@ -16,6 +16,7 @@ from .ros_env import CommandError
 
 
 def known_packages() -> list[str]:
+    """Names of the packages in the ament index."""
     from ament_index_python.packages import get_packages_with_prefixes
 
     return sorted(get_packages_with_prefixes())
@@ -69,6 +70,7 @@ def _main(args: argparse.Namespace) -> int:
 
 
 def add_parser(subparsers) -> None:
+    """The ``run`` command on ``subparsers``."""
     parser = subparsers.add_parser(
         "run", help="run an executable of a package (like ros2 run)",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

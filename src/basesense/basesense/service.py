@@ -255,6 +255,7 @@ def _indent(text: str) -> str:
 
 
 def add_parser(subparsers) -> None:
+    """The ``service`` command (list, type, call) on ``subparsers``."""
     parser = subparsers.add_parser(
         "service", help="list services, show their types, call one (like ros2 service)",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -158,9 +158,12 @@ class RateWindow:
         self.times: deque[float] = deque(maxlen=size + 1)
 
     def add(self, t: float) -> None:
+        """A message arrived at ``t`` (s)."""
         self.times.append(t)
 
     def stats(self) -> dict[str, float] | None:
+        """Average rate and min/max/std of the gaps between arrivals, as ``ros2 topic hz`` prints them; None
+        before two arrivals."""
         if len(self.times) < 2:
             return None
         t = list(self.times)
@@ -197,6 +200,7 @@ def _hz(args: argparse.Namespace) -> int:
 
 
 def add_parser(subparsers) -> None:
+    """The ``topic`` command (list, echo, hz) on ``subparsers``."""
     parser = subparsers.add_parser(
         "topic", help="list topics, echo messages, measure rates (like ros2 topic)",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
