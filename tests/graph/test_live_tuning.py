@@ -19,7 +19,7 @@ pytestmark = pytest.mark.slow
 def _graph():
     return Graph.from_dict({"nodes": [
         {"package": "arm_sim", "executable": "arm_sim", "name": "arm_sim",
-         "params_files": ["config/puma550.yaml"], "parameters": {"mode": "realtime"}},
+         "params_files": ["config/puma550.yaml"], "parameters": {"mode": "lockstep"}},
         {"package": "joint_controllers", "executable": "joint_controller", "name": "joint_controller",
          "params_files": ["config/controllers/puma550_table2_1.yaml"],
          "parameters": {"controller": {"joint_1": "pd"},

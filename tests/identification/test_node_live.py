@@ -71,7 +71,7 @@ def grouped_truth(doc: dict, model) -> np.ndarray:
     return np.array([sum(c * true[name] for name, c in p["coefficients"].items()) for p in doc["base_parameters"]])
 
 
-def live_run(tmp_path, identification: dict, timeout: float = 100.0) -> dict:
+def live_run(tmp_path, identification: dict, timeout: float = 600.0) -> dict:
     """arm_sim (lockstep, PUMA 550, sensor noise and encoder quantization off, waiting for
     /arm_sim/start) + joint_controller (Table 2.1 PD gains, trajectory.type setpoint) + identification
     (``identification`` parameters over config/identification.yaml), one process each; waits until the
@@ -107,11 +107,13 @@ def live_run(tmp_path, identification: dict, timeout: float = 100.0) -> dict:
         with RosSession("test_live", launched.domain_id) as session:
             session.node.create_subscription(DiagnosticArray, "/identification/progress",
                                              lambda msg: progress.append(msg.status[0]), qos)
-            session.spin_until(lambda: not all(p.alive() for p in launched.processes.values()), timeout)
+            # lockstep: the run's wall time is the machine's load (64 s at CI load, above 100 s at load 19)
+            finished = session.spin_until(lambda: not all(p.alive() for p in launched.processes.values()), timeout)
         t_run = time.monotonic() - t0 - t_up
         others = {n: p.alive() for n, p in launched.processes.items() if n != "identification"}
     codes = launched.returncodes
     log = ident.log_path.read_text()
+    assert finished, f"the identification did not finish within {timeout:g} s of wall time:\n{log[-3000:]}"
     assert codes["identification"] == 0, log
     assert all(others.values()), f"a node died: {others}; codes {codes}"
     assert codes["arm_sim"] == 0 and codes["joint_controller"] == 0, codes
