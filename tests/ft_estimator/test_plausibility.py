@@ -227,12 +227,13 @@ def test_monitor_latches_until_the_window_of_plausible_samples(models):
     w = _static(model, q)
     bad = w + np.array([0, 0, -1e7, 0, 0, 0])
     mon = Monitor(Plausibility(model), window=0.05)
+    live = lambda k: w + np.full(6, 1e-3 * (k % 2))  # noqa: E731  a live sensor's reading moves (frozen check)
     assert mon.update(0.0, q, w).ok and not mon.faulted and not mon.changed
     assert not mon.update(DT, q, bad).ok and mon.faulted and mon.changed
     assert (mon.fault.check, mon.invalid) == ("range", 1)
     faulted = []
     for k in range(2, 12):
-        assert mon.update(k * DT, q, w).ok
+        assert mon.update(k * DT, q, live(k)).ok
         faulted.append(mon.faulted)
     # plausible from 2 DT on: still ERROR until 2 DT + 0.05 s (k = 9, 56 ms), OK from then on
     assert faulted == [True] * 7 + [False] * 3

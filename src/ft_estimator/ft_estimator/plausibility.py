@@ -4,7 +4,7 @@ Pure numpy and the arm's model (no ROS). :class:`Plausibility` checks one sample
 joint positions q rad, the calibrated wrench W = (F N, M N·m) the arm exerts on the sensor, about
 the sensor centre, sensor axes) and returns a :class:`Result`: one :class:`Verdict` per check,
 each naming the check, the axis (or joint) nearest to its limit, the value and the limit.
-A sample is plausible when every verdict is. The four checks, in the order they are reported:
+A sample is plausible when every verdict is. The five checks, in the order they are reported:
 
 - ``range``: |W_k| <= the sensor's rated range on axis k (six limits). Default, when the sensor's
   datasheet values are not given: ``range_factor`` (4) times the largest static load the arm with
@@ -48,6 +48,23 @@ A sample is plausible when every verdict is. The four checks, in the order they 
   brakes (the thesis' arms have static friction up to about 12 % of their effort limits) and, in
   the static form, the proximal links' inertial loads of a slow (fine) motion; a fast motion
   checked in the static form can exceed it (give the accelerations).
+- ``frozen``: the reading must not be bit-identical on all six axes over ``frozen_samples`` (N)
+  consecutive samples. A live strain-gauge sensor's reading carries noise of at least about one
+  count of its converter: two consecutive readings of axis k fall on the same count with
+  probability p_k = sum_i P_i^2 (P_i the probability of count i under Gaussian noise sigma_k on
+  counts of ``resolution`` r_k, the noise centred on a count: the worst case), 0.27 for
+  sigma_k = r_k. With the axes independent, N - 1 repeats of all six in a row have probability
+  (prod_k p_k)^(N-1); the default N (:func:`frozen_samples`) is the smallest with that probability
+  at most ``false_alarm`` (1e-9 per sample: one false alarm in about 3 years of an 8 ms loop):
+  N = 4 at the defaults (sigma_k = r_k = the rated range / 2^16, a 16-bit converter: p_k = 0.271,
+  prod_k p_k = 4.0e-4 per sample; 3 repeats in a row 6e-11).
+  A frozen driver, a stuck converter or a relay repeating its last message (the fault injector's
+  ``stuck``) is caught N - 1 samples after the reading froze; the rate, model and torque checks
+  pass such a reading (it was plausible when it froze). Declare the sensor's ``resolution`` and
+  ``noise`` (its datasheet; 0 entries = the defaults) or N itself; a sensor whose noise is below
+  a count (p_k -> 1) gets a larger N (e.g. 7 at sigma = r/2, 19 at r/3.3; :func:`frozen_samples`
+  is 0, no check, for a noise-free one: switch ``frozen`` off for such a sensor).
+  The check compares each sample with the one before it, plausible or not (:meth:`Plausibility.observe`).
 
 Default payload allowance: the arm's moving mass (an arm carries at most about its own moving
 mass; the Titan II's 21.4 kg test payload is a third of its 65 kg). A declared ``payload_mass``
@@ -65,11 +82,12 @@ Usage (the ft_estimator node and force_control's contact estimate call the same 
 
     check = Plausibility(model, PlausibilityConfig())
     result = check.check(t, q, wrench)     # result.ok, result.failed (the first failing Verdict)
+    check.observe(wrench)                  # the frozen check's count: every sample
     if result.ok: check.accept(t, wrench)  # the rate check's reference: only plausible samples
 
-:meth:`Plausibility.check` does not change the checker; :meth:`Plausibility.accept` stores the
-reference of the rate check (:meth:`Plausibility.update` does both), :meth:`Plausibility.reset`
-forgets it (a clock jump).
+:meth:`Plausibility.check` does not change the checker; :meth:`Plausibility.observe` counts the
+sample for the frozen check, :meth:`Plausibility.accept` stores the reference of the rate check
+(:meth:`Plausibility.update` does all three), :meth:`Plausibility.reset` forgets both (a clock jump).
 """
 from __future__ import annotations
 
@@ -84,12 +102,14 @@ from ft_estimator.modes import SampleTerms
 
 AXES = ("force.x", "force.y", "force.z", "torque.x", "torque.y", "torque.z")
 UNITS = ("N", "N", "N", "N·m", "N·m", "N·m")
-CHECKS = ("finite", "range", "rate", "model", "torque")
+CHECKS = ("finite", "range", "rate", "model", "torque", "frozen")
 RANGE_FACTOR = 4.0
 SLEW_TIME = 0.025  # s
 SLEW_SAMPLES = 3  # a drive commanded through a zero-order hold can step every sample: the envelope in 3
 EFFORT_MARGIN = 0.25
 ACCURACY = 0.02
+FROZEN_FALSE_ALARM = 1e-9  # per sample: the default frozen_samples' false-alarm probability
+CONVERTER_BITS = 16  # the default resolution: the rated range over 2^16 counts
 
 
 @dataclass(frozen=True)
@@ -99,7 +119,9 @@ class PlausibilityConfig:
     ``range`` (6,) rated range per axis (N, N·m); ``rate`` (6,) maximum rate per axis (N/s, N·m/s),
     None = the arm-motion envelope over ``slew_time``; in both a 0 entry means that axis' default;
     ``payload_mass`` kg (None = the arm's moving mass); ``effort_margin`` fraction above the URDF effort limits; ``accuracy`` fraction of the
-    range allowed as sensor error; ``model``/``torque`` switch those two checks.
+    range allowed as sensor error; ``model``/``torque``/``frozen`` switch those checks; ``frozen_samples``
+    N of the frozen check (0 = derived from ``resolution`` and ``noise``, (6,) each, with ``false_alarm``
+    per sample: :func:`frozen_samples`).
     """
 
     enabled: bool = True
@@ -112,10 +134,15 @@ class PlausibilityConfig:
     accuracy: float = ACCURACY
     model: bool = True
     torque: bool = True
+    frozen: bool = True
+    frozen_samples: int = 0  # 0 = derived (frozen_samples()) from resolution, noise and false_alarm
+    resolution: tuple[float, ...] | None = None  # (6,) N, N·m per count; None / 0 entries = range / 2^16
+    noise: tuple[float, ...] | None = None  # (6,) N, N·m sigma; None / 0 entries = one count (the resolution)
+    false_alarm: float = FROZEN_FALSE_ALARM
 
     def validate(self) -> None:
         """Raise ValueError with the reason if a limit is not usable."""
-        for name in ("range", "rate"):
+        for name in ("range", "rate", "resolution", "noise"):
             value = getattr(self, name)
             if value is not None:
                 if len(value) != 6:
@@ -127,6 +154,12 @@ class PlausibilityConfig:
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= low):
                 raise ValueError(f"plausibility {name} must be finite and >= {low}, got {v}")
+        if not (isinstance(self.frozen_samples, (int, np.integer)) and self.frozen_samples >= 0
+                and self.frozen_samples != 1):
+            raise ValueError(f"plausibility frozen_samples must be 0 (derived) or an integer >= 2, got "
+                             f"{self.frozen_samples}")
+        if not (math.isfinite(self.false_alarm) and 0.0 < self.false_alarm < 1.0):
+            raise ValueError(f"plausibility false_alarm must be a probability in (0, 1), got {self.false_alarm}")
         if self.payload_mass is not None and not (math.isfinite(self.payload_mass) and self.payload_mass >= 0):
             raise ValueError(f"plausibility payload_mass must be finite and >= 0 kg, got {self.payload_mass}")
 
@@ -170,6 +203,36 @@ class Result:
         return next((v for v in self.verdicts if not v.ok), None)
 
 
+def repeat_probability(resolution: float, sigma: float) -> float:
+    """Probability that two independent readings of one axis fall on the same count: counts of width
+    ``resolution`` (0 = a continuous reading), Gaussian noise of standard deviation ``sigma`` centred
+    on a count (the worst case of the noise's position): sum_i P_i^2, P_i = Phi((i + 1/2) r / sigma) -
+    Phi((i - 1/2) r / sigma). 1 without noise, 0 for a continuous reading with noise."""
+    if sigma <= 0.0:
+        return 1.0
+    if resolution <= 0.0:
+        return 0.0
+    u = resolution / sigma
+    half = math.ceil(9.0 / u) + 1  # counts beyond 9 sigma add nothing in double precision
+    edges = (np.arange(-half, half + 2) - 0.5) * u
+    cdf = np.array([0.5 * (1.0 + math.erf(x / math.sqrt(2.0))) for x in edges])
+    return float(min(1.0, np.sum(np.diff(cdf) ** 2)))
+
+
+def frozen_samples(resolution, noise, false_alarm: float = FROZEN_FALSE_ALARM) -> int:
+    """The smallest N for which N consecutive readings bit-identical on all six axes have probability
+    at most ``false_alarm`` from a live sensor: (prod_k p_k)^(N-1) <= false_alarm, p_k the
+    :func:`repeat_probability` of axis k (``resolution`` and ``noise`` (6,) N, N·m); the axes' noise
+    taken independent. 0 when no N is enough (every axis noise-free: the frozen check is off)."""
+    logp = sum(math.log(p) if p > 0 else -math.inf for p in
+               (repeat_probability(float(r), float(s)) for r, s in zip(resolution, noise)))
+    if logp == -math.inf:
+        return 2
+    if logp >= -1e-12:
+        return 0
+    return 1 + max(1, math.ceil(math.log(false_alarm) / logp - 1e-9))
+
+
 def _worst(check: str, names, values, limits, units) -> Verdict:
     """The verdict of the entry with the largest |value| / limit."""
     k = int((np.abs(values) / limits).argmax())
@@ -187,6 +250,8 @@ class Plausibility:
         self.reach = model.reach()
         self.moving_mass = float(model.link_masses().sum())
         self._ref: tuple[float, np.ndarray] | None = None
+        self._last: np.ndarray | None = None  # the last sample observed (frozen check)
+        self._same = 0  # how many samples in a row, up to _last, equalled the one before them
         self.configure(config or PlausibilityConfig())
 
     def configure(self, config: PlausibilityConfig) -> None:
@@ -201,6 +266,17 @@ class Plausibility:
             given = np.asarray(config.range, dtype=float)
             self.range = np.where(given > 0, given, self.range)
         self.tolerance = config.accuracy * self.range
+        self.resolution = self.range / 2.0 ** CONVERTER_BITS
+        if config.resolution is not None:
+            given = np.asarray(config.resolution, dtype=float)
+            self.resolution = np.where(given > 0, given, self.resolution)
+        self.noise = self.resolution.copy()
+        if config.noise is not None:
+            given = np.asarray(config.noise, dtype=float)
+            self.noise = np.where(given > 0, given, self.noise)
+        #: N of the frozen check (0: off): the configured one, or derived (:func:`frozen_samples`)
+        self.frozen_samples = (0 if not config.frozen else int(config.frozen_samples) if config.frozen_samples
+                               else frozen_samples(self.resolution, self.noise, config.false_alarm))
 
     @property
     def payload_mass(self) -> float:
@@ -212,8 +288,10 @@ class Plausibility:
         self.configure(replace(self.config, **changes))
 
     def reset(self) -> None:
-        """Forget the rate check's reference (e.g. after a clock jump)."""
+        """Forget the rate check's reference and the frozen check's count (e.g. after a clock jump)."""
         self._ref = None
+        self._last = None
+        self._same = 0
 
     # ------------------------------------------------------------------ the checks
     def envelope(self, q, velocity=None) -> tuple[np.ndarray, np.ndarray]:
@@ -258,6 +336,14 @@ class Plausibility:
             wrench, velocity if moving else None, acceleration if moving else None)
         return _worst("torque", self.model.joint_names, tau, self.effort * (1.0 + self.config.effort_margin), "N·m")
 
+    def check_frozen(self, wrench) -> Verdict | None:
+        """The number of samples in a row, this one included, bit-identical on all six axes against
+        ``frozen_samples`` - 1; None when the check is off or there is no sample before."""
+        if not self.frozen_samples or self._last is None:
+            return None
+        run = self._same + 2 if np.array_equal(wrench, self._last) else 1
+        return Verdict("frozen", "all axes", float(run), float(self.frozen_samples - 1), "samples")
+
     def check(self, t: float, q, wrench, velocity=None, acceleration=None,
               terms: SampleTerms | None = None) -> Result:
         """Every enabled check of one sample (t s, q rad, calibrated wrench (6,), optional velocity
@@ -281,7 +367,20 @@ class Plausibility:
             verdicts.append(self.check_model(wrench, c, half))
         if cfg.torque:
             verdicts.append(self.check_torque(q, wrench, velocity, acceleration, terms))
+        frozen = self.check_frozen(wrench)
+        if frozen is not None:
+            verdicts.append(frozen)
         return Result(tuple(verdicts))
+
+    def observe(self, wrench) -> None:
+        """Count (calibrated) ``wrench`` for the frozen check: call it for every sample checked, plausible
+        or not (a frozen reading stays frozen while it is rejected)."""
+        wrench = np.asarray(wrench, dtype=float)
+        if not np.all(np.isfinite(wrench)):
+            return  # never checked as a reading (the finite check): neither breaks nor extends a run
+        same = self._last is not None and np.array_equal(wrench, self._last)
+        self._same = self._same + 1 if same else 0
+        self._last = wrench.copy()
 
     def accept(self, t: float, wrench) -> None:
         """Make (t, wrench) the rate check's reference (call it for plausible samples only)."""
@@ -289,8 +388,10 @@ class Plausibility:
 
     def update(self, t: float, q, wrench, velocity=None, acceleration=None,
                terms: SampleTerms | None = None) -> Result:
-        """:meth:`check`, then :meth:`accept` if the sample is plausible."""
+        """:meth:`check`, :meth:`observe`, then :meth:`accept` if the sample is plausible."""
         result = self.check(t, q, wrench, velocity, acceleration, terms)
+        if self.config.enabled:
+            self.observe(wrench)
         if result.ok:
             self.accept(t, wrench)
         return result
@@ -420,6 +521,21 @@ def plausibility_params(model: ArmModel) -> list[Param]:
               "payload allowance and the accuracy explain"),
         Param("plausibility.torque_check", d.torque, "check the joint torques the wrench implies against "
               "the effort limits"),
+        Param("plausibility.frozen_check", d.frozen, "reject a reading bit-identical on all six axes over "
+              "frozen.samples consecutive samples (a live sensor's noise changes some axis)"),
+        Param("plausibility.frozen.samples", d.frozen_samples, "N of the frozen check; 0 = the smallest N whose "
+              "false-alarm probability per sample is at most frozen.false_alarm for the sensor's resolution and "
+              "noise (4 at the defaults)", 0, 1000000, unit="samples"),
+        Param("plausibility.frozen.resolution.force", [0.0] * 3, "the sensor's count on Fx, Fy, Fz; 0 = the "
+              "rated range / 2^16 (a 16-bit converter)", 0.0, 1e6, length=3, unit="N"),
+        Param("plausibility.frozen.resolution.moment", [0.0] * 3, "the sensor's count on Mx, My, Mz; 0 = the "
+              "rated range / 2^16", 0.0, 1e6, length=3, unit="N·m"),
+        Param("plausibility.frozen.noise.force", [0.0] * 3, "the sensor's noise (standard deviation) on Fx, Fy, "
+              "Fz; 0 = one count (the resolution)", 0.0, 1e6, length=3, unit="N"),
+        Param("plausibility.frozen.noise.moment", [0.0] * 3, "the sensor's noise on Mx, My, Mz; 0 = one count",
+              0.0, 1e6, length=3, unit="N·m"),
+        Param("plausibility.frozen.false_alarm", d.false_alarm, "false-alarm probability per sample of the "
+              "derived frozen.samples", 1e-300, 0.5),
         Param("plausibility.window", 1.0, "diagnostics stay at ERROR until the wrench has been plausible "
               "for this long (stamp time) after the last implausible sample", 0.0, 3600.0, unit="s"),
     ]
@@ -429,9 +545,15 @@ def plausibility_config(values: dict) -> PlausibilityConfig:
     """The typed plausibility configuration of the node's parameter ``values`` (0 entries = defaults)."""
     rng = tuple(values["plausibility.range.force"]) + tuple(values["plausibility.range.moment"])
     rate = tuple(values["plausibility.rate.force"]) + tuple(values["plausibility.rate.moment"])
+    resolution = (tuple(values["plausibility.frozen.resolution.force"])
+                  + tuple(values["plausibility.frozen.resolution.moment"]))
+    noise = tuple(values["plausibility.frozen.noise.force"]) + tuple(values["plausibility.frozen.noise.moment"])
     return PlausibilityConfig(
         enabled=values["plausibility.enabled"], range=rng if any(rng) else None,
         range_factor=values["plausibility.range.factor"], rate=rate if any(rate) else None,
         slew_time=values["plausibility.rate.slew_time"], payload_mass=values["plausibility.payload_mass"],
         effort_margin=values["plausibility.effort_margin"], accuracy=values["plausibility.accuracy"],
-        model=values["plausibility.model_check"], torque=values["plausibility.torque_check"])
+        model=values["plausibility.model_check"], torque=values["plausibility.torque_check"],
+        frozen=values["plausibility.frozen_check"], frozen_samples=int(values["plausibility.frozen.samples"]),
+        resolution=resolution if any(resolution) else None, noise=noise if any(noise) else None,
+        false_alarm=values["plausibility.frozen.false_alarm"])
