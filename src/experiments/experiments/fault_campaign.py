@@ -264,6 +264,7 @@ class CheckedEstimator:
         result = self.plausibility.check(t, q, calibrated, None if last is None else last.velocity,
                                          last.acceleration if last is not None and est.config.mode == "dynamic"
                                          else None)
+        self.plausibility.observe(calibrated)  # the frozen check counts every sample, as Plausibility.update
         if not result.ok:
             self.invalid += 1
             self.invalid_t.append(float(t))
@@ -355,13 +356,14 @@ class ForceLoop:
     """The force_controller node fed by ft_estimator (tare on the first sample, ``estimate_tare="first"`` of
     :func:`experiments.force_bench.run`), sample by sample, behind the injector, as the node answers
     (force_control.node): a sample whose wrench the fault made unusable is answered with the last wrench
-    and estimate received and marked missing; with ``plausibility`` (ft_estimator's check, the node's
-    order: :class:`CheckedEstimator`) an implausible wrench gives an all-NaN estimate, marked invalid. The
-    session's supervisor (if configured) acts on those marks; without one the last inputs are used."""
+    and estimate received and marked missing. The wrench's plausibility is the session's own
+    (:attr:`force_control.session.ForceSession.plausibility`, ft_estimator's checks on the contact
+    estimate's wrench, supervised sessions): an implausible wrench is an invalid input for its sample,
+    the session's supervisor acts on it; ft_estimator checks the same wrench with the same defaults, so
+    its NaN estimate of that sample adds no other verdict. Without a supervisor the last inputs are used."""
 
-    def __init__(self, gated: GatedSim, bench, session, steps: int, plausibility=None):
+    def __init__(self, gated: GatedSim, bench, session, steps: int):
         self.gated, self.bench, self.session = gated, bench, session
-        self.plausibility = plausibility
         self.t = np.zeros(steps)
         self.error = np.zeros(steps)
         self.command = np.zeros(steps)
@@ -369,7 +371,7 @@ class ForceLoop:
         self.stopped = np.zeros(steps, dtype=bool)
         self.safety = np.full(steps, RUNNING, dtype=object)
         self.missing = np.zeros(steps, dtype=bool)
-        self.invalid_at = np.zeros(steps, dtype=bool)  # ft_estimator answered an invalid estimate
+        self.invalid_at = np.zeros(steps, dtype=bool)  # the session's plausibility rejected the wrench
         self.invalid = 0
         self.reason = ""
         self.origin: int | None = None
@@ -379,7 +381,7 @@ class ForceLoop:
 
     def __call__(self, k: int, s):
         from ft_estimator.modes import SampleTerms, tare_torques
-        from joint_controllers.supervisor import EST_INVALID, EST_MISSING, EST_OK
+        from joint_controllers.supervisor import EST_MISSING, EST_OK
 
         bench, j = self.bench, self.bench.setup.joint
         stamp = to_ns(s.time)
@@ -392,21 +394,16 @@ class ForceLoop:
             self.wrench = s.wrench.copy()
             if self.w_first is None:
                 self.w_first = self.wrench.copy()  # ft_estimator's tare: its first sample
-            est = tare_torques(SampleTerms(bench.model, s.position), self.wrench, self.w_first)
-            if self.plausibility is not None:
-                result = self.plausibility.check(t, s.position, self.wrench)
-                if result.ok:
-                    self.plausibility.accept(t, self.wrench)
-                else:
-                    est, inputs = np.full(bench.n, np.nan), EST_INVALID
-                    self.invalid += 1
-                    self.invalid_at[k] = True
-            self.est = est
+            self.est = tare_torques(SampleTerms(bench.model, s.position), self.wrench, self.w_first)
         wrench = np.zeros(6) if self.wrench is None else self.wrench
         tau_est = np.zeros(bench.n) if self.est is None else self.est
         if k < self.session.tare_samples and inputs == EST_OK:
             tau_est = np.zeros(bench.n)  # the bench's rule: no estimate is used during the tare
+        before = self.session.implausible
         out = self.session.step(s.position, s.velocity, wrench, tau_est, inputs, now=stamp * 1e-9)
+        if self.session.implausible > before:  # the session's plausibility rejected the wrench: invalid inputs
+            self.invalid += 1
+            self.invalid_at[k] = True
         self.t[k], self.missing[k] = t, missing
         self.error[k] = s.true_position[j] - bench.q0[j]
         self.command[k] = out.command[j]
@@ -448,13 +445,12 @@ class _ForceRig:
     def run(self, scenario: Scenario, duration: float, supervised: bool = True) -> Trace:
         """``duration`` s of the force task (after the 1 s tare) under ``scenario``; the contact supervisor
         runs either way; ``supervised``: the session's safety supervisor (the force_controller node's
-        default ``supervisor.*``) and ft_estimator's plausibility check (off: the loop as before them)."""
+        default ``supervisor.*``) with its wrench plausibility (off: the loop as before them)."""
         from experiments.force_bench import TARE_TIME
         from experiments.twin import closed_loop
         from force_control.safety import ContactSupervisor, SafetyLimits
         from force_control.schedules import StepSchedule
         from force_control.session import ForceSession, SessionConfig
-        from ft_estimator.plausibility import Plausibility
         from joint_controllers.supervisor import SupervisorConfig
 
         bench = self.bench
@@ -468,7 +464,7 @@ class _ForceRig:
         session = ForceSession(bench.model, config, cycle=cycle)
         gated = GatedSim(FaultySim(self.sim, FaultInjector(scenario, command_length=len(self.q0))))
         steps = session.tare_samples + int(round(duration / bench.period))
-        loop = ForceLoop(gated, bench, session, steps, Plausibility(bench.model) if supervised else None)
+        loop = ForceLoop(gated, bench, session, steps)
         _, n = closed_loop(gated, gated.reset(bench.q0), loop, steps)
         gate = np.array(gated.states[:n], dtype=object)
         safe_gate = gate != "running"

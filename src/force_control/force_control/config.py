@@ -18,6 +18,7 @@ from force_control.laws import POLE_ON, ForceTask
 from force_control.safety import STOP_ACTIONS, SafetyLimits
 from force_control.schedules import SCHEDULES, ConstantSchedule, StaircaseSchedule, StepSchedule
 from force_control.session import SessionConfig
+from ft_estimator.plausibility import plausibility_config, plausibility_params
 from joint_controllers.config import supervisor_config, supervisor_params
 from joint_controllers.outer_loop import design, effective_inertia
 
@@ -25,7 +26,8 @@ from joint_controllers.outer_loop import design, effective_inertia
 LAW_GAINS = {"integral": ("k_int",), "damping": ("k_int", "damping"), "pole": ("k_int", "pole", "pole_on"),
              "explicit": ("k_int", "blend", "pole", "damping"), "implicit_pd": ("kp", "kd"),
              "implicit_torque": ("kp", "kd", "k_int")}
-LIVE = ("force.", "safety.", "supervisor.", "gravity_feedforward", "estimate_timeout")  # act from the next sample
+LIVE = ("force.", "safety.", "supervisor.", "plausibility.", "gravity_feedforward",
+        "estimate_timeout")  # act from the next sample
 
 
 def _sizes(value):
@@ -106,6 +108,15 @@ def base_params() -> list[Param]:
 
 
 def robot_params(model) -> list[Param]:
+    """Parameters that need the robot's model: the joint order and limits, the task joint, the hold
+    positions, and the contact estimate's wrench plausibility ``plausibility.*`` (ft_estimator's
+    parameters, :func:`ft_estimator.plausibility.plausibility_params`: the same names, ranges and
+    defaults, the payload allowance's default this model's moving mass; ``plausibility.window`` is
+    ft_estimator's diagnostics latch and unused here: the supervisor latches)."""
+    return _robot_params(model) + [p for p in plausibility_params(model) if p.name != "plausibility.window"]
+
+
+def _robot_params(model) -> list[Param]:
     """The parameters that need the robot model: joint order, effort limits (URDF order), the task joint and the hold
     positions, defaulted from the URDF."""
     names = model.joint_names
@@ -202,5 +213,5 @@ def session_config(values: dict, model, q_start, rule=None) -> SessionConfig:
         effort_limits=tuple(float(x) for x in values["effort_limits"]), period=period, schedule=schedule(values),
         hold_gains=rule, hold_positions=None if values["hold.at_first_sample"] else tuple(q_hold.tolist()),
         tare_time=values["tare_time"], contact=contact, limits=safety(values), k_env=values["k_env"],
-        supervisor=supervisor_config(values),
+        supervisor=supervisor_config(values), plausibility=plausibility_config(values),
         outer=rule[joint], gravity_feedforward=values["gravity_feedforward"])

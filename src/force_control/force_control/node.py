@@ -66,6 +66,7 @@ from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
 from force_control import config as fc
 from force_control.session import ForceSession
+from ft_estimator.plausibility import plausibility_config
 from joint_controllers.config import supervisor_config
 from joint_controllers.supervisor import EST_INVALID, EST_MISSING, EST_OK, RUNNING, Supervisor
 
@@ -173,6 +174,7 @@ class ForceControllerNode(Node):
         if self.session is not None and live:
             self.session.set_schedule(fc.schedule(values))
             self.session.set_limits(fc.safety(values))
+            self.session.set_plausibility(plausibility_config(values))
             self.session.config = replace(self.session.config, gravity_feedforward=values["gravity_feedforward"])
             if self.session.guard is not None:
                 self.session.guard.config = supervisor_config(values)

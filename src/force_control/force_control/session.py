@@ -46,7 +46,7 @@ from force_control.cycle import ForceCycle
 from force_control.laws import ForceTask
 from force_control.safety import SafetyLimits
 from joint_controllers.laws import Gains, JointConfig, JointController
-from ft_estimator.plausibility import Plausibility
+from ft_estimator.plausibility import Plausibility, PlausibilityConfig
 from joint_controllers.supervisor import (EST_INVALID, EST_OK, EST_UNUSED, RUNNING, SampleCheck, Supervisor,
                                           SupervisorConfig)
 
@@ -98,6 +98,9 @@ class SessionConfig:
     outer: tuple[float, float] | None = None  # (kp, kd) default of the implicit laws
     gravity_feedforward: bool = True
     supervisor: SupervisorConfig | None = None  # the safety supervisor (module docstring); None = none
+    #: the contact estimate's wrench plausibility (ft_estimator's checks, :mod:`ft_estimator.plausibility`;
+    #: None = their defaults); supervised sessions only
+    plausibility: PlausibilityConfig | None = None
 
     def __post_init__(self):
         if self.tare_time < 2 * self.period:
@@ -148,10 +151,11 @@ class ForceSession:
                            for j, (kp, kd) in enumerate(config.hold_gains) if j in self.task_joints}
         self.guard = None if config.supervisor is None else Supervisor(
             config.supervisor, model.joint_names, [j.lower for j in model.joints], [j.upper for j in model.joints])
-        #: the contact estimate's wrench plausibility, ft_estimator's checks at their defaults
-        #: (:mod:`ft_estimator.plausibility`): an implausible wrench is invalid, never used by the force
-        #: law nor the tare. Supervised sessions only (the unsupervised laws take the caller's inputs).
-        self.plausibility = None if self.guard is None else Plausibility(model)
+        #: the contact estimate's wrench plausibility, ft_estimator's checks (:mod:`ft_estimator.plausibility`)
+        #: with ``config.plausibility`` (None: their defaults): an implausible wrench is invalid, never used
+        #: by the force law nor the tare. Supervised sessions only (the unsupervised laws take the caller's
+        #: inputs). :meth:`set_plausibility` changes its limits.
+        self.plausibility = None if self.guard is None else Plausibility(model, config.plausibility)
         self.reset()
 
     def reset(self) -> None:
@@ -169,6 +173,8 @@ class ForceSession:
             self.guard.reset()
         if self.plausibility is not None:
             self.plausibility.reset()
+        self.implausible = 0  #: wrenches the plausibility checks rejected since the start (or reset)
+        self.implausible_verdict = None  #: the failed verdict of the last one (ft_estimator.plausibility.Verdict)
 
     @property
     def needs_inputs(self) -> bool:
@@ -183,6 +189,13 @@ class ForceSession:
     def set_schedule(self, schedule) -> None:
         """Change f_des(t) from the next sample (the task time keeps running)."""
         self.config = _replace(self.config, schedule=schedule)
+
+    def set_plausibility(self, config: PlausibilityConfig) -> None:
+        """New plausibility limits from the next sample (validated: ValueError with the reason); the rate
+        reference and the frozen check's count are kept."""
+        if self.plausibility is not None:
+            self.plausibility.configure(config)
+        self.config = _replace(self.config, plausibility=config)
 
     def set_limits(self, limits: SafetyLimits | None) -> None:
         """New safety limits from the next sample (the supervisor's stop state is kept)."""
@@ -211,8 +224,12 @@ class ForceSession:
         g = self.model.gravity_torque(q) if self.config.gravity_feedforward else np.zeros(n)
         k, pre = self.k, self.tare_samples
         now = k * self.config.period if now is None else now
-        if inputs == EST_OK and self.plausibility is not None and not self.plausibility.update(now, q, wrench).ok:
-            inputs = EST_INVALID
+        if inputs == EST_OK and self.plausibility is not None:
+            result = self.plausibility.update(now, q, wrench)
+            if not result.ok:
+                inputs = EST_INVALID
+                self.implausible += 1
+                self.implausible_verdict = result.failed
         if self.guard is not None:
             st = self.guard.before(SampleCheck(now, inputs if self.needs_inputs else EST_UNUSED, age, q))
             if st.state != RUNNING and not (st.trigger == "force" and self.cycle.supervisor is not None
