@@ -118,6 +118,29 @@ def test_parameters_select_each_laws_gains_and_the_schedule(bench):
     assert np.allclose(cfg.task.d, bench.task.d)
 
 
+def test_plausibility_parameters_are_ft_estimators_and_reach_the_contact_estimate(bench):
+    from ft_estimator.plausibility import PlausibilityConfig, plausibility_params
+
+    mine = {p.name: p for p in fc.robot_params(bench.model) if p.name.startswith("plausibility.")}
+    theirs = {p.name: p for p in plausibility_params(bench.model) if p.name != "plausibility.window"}
+    assert set(mine) == set(theirs) and "plausibility.frozen.samples" in mine
+    assert all((mine[n].default, mine[n].low, mine[n].high) == (theirs[n].default, theirs[n].low, theirs[n].high)
+               for n in mine)
+    v = defaults(bench.model)
+    session = ForceSession(bench.model, fc.session_config(v, bench.model, bench.q0))
+    assert session.plausibility.config == PlausibilityConfig(payload_mass=session.plausibility.moving_mass)
+    v.update({"plausibility.range.force": [100.0, 0.0, 0.0], "plausibility.frozen_check": False})
+    cfg = fc.session_config(v, bench.model, bench.q0)
+    session = ForceSession(bench.model, cfg)
+    assert session.plausibility.range[0] == 100.0 and session.plausibility.frozen_samples == 0
+    # a wrench beyond the declared Fx range is an invalid input of the force task
+    s = bench.sim.reset(bench.q0)
+    session.step(s.position, s.velocity, s.wrench + np.array([150.0, 0, 0, 0, 0, 0]), np.zeros(5), now=0.0)
+    assert session.implausible == 1 and session.implausible_verdict.check == "range"
+    session.set_plausibility(PlausibilityConfig())
+    assert session.plausibility.range[0] > 1000.0 and session.config.plausibility == PlausibilityConfig()
+
+
 def test_invalid_values_are_refused_with_the_reason(bench):
     specs = {p.name: p for p in fc.base_params() + fc.robot_params(bench.model)}
     for name, value, words in [("law", "pid", ["law", "pid", "integral"]),
@@ -280,6 +303,12 @@ def test_node_answers_each_sample_once_when_all_three_inputs_arrived(rig):
     assert not res.successful and "pid" in res.reason
     res = rig.node.set_parameters([Parameter("gains.k_int", value=-5.0)])[0]
     assert not res.successful and "gains.k_int" in res.reason
+    # the contact estimate's plausibility limits: live parameters, checked as ft_estimator checks them
+    assert rig.node.set_parameters([Parameter("plausibility.range.moment", value=[500.0, 500.0, 400.0])])[0].successful
+    assert list(rig.node.session.plausibility.range[3:]) == [500.0, 500.0, 400.0]
+    res = rig.node.set_parameters([Parameter("plausibility.frozen.samples", value=1)])[0]
+    assert not res.successful and "frozen_samples" in res.reason
+    assert rig.node.session.plausibility.frozen_samples == 4
     rig.js(3, Q0)
     rig.wrench(3, w)
     rig.est(3, [0.0] * 5)
