@@ -179,3 +179,32 @@ def test_an_implausible_spike_is_flagged_at_its_own_sample_and_not_used(puma):
     assert m.final_state == "running"  # one invalid sample is below supervisor.estimate_periods
     _, bare, _ = fc.run_scenario(puma, fc.canonical("spike", puma, onset=0.5), 1.0, supervised=False)
     assert bare.detection_periods is None
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["puma-torque", "titan-torque_pd", "force-contact"])
+def test_a_frozen_reading_is_rejected_by_the_frozen_check_and_degrades_the_loop(name):
+    """A stuck reading (every axis holds the sample before the onset) is plausible for the range, rate, model
+    and torque checks; the frozen check rejects it once N samples in a row are identical: the onset sample
+    is the second, so the N-th is N - 2 periods after the onset, and the supervisor degrades on the
+    estimate_periods-th invalid one (2 by default). Unsupervised (no plausibility) nothing flags it at the
+    edge."""
+    from experiments import fault_campaign as fc
+    from ft_estimator.plausibility import Plausibility
+
+    rig = fc.open_rig(name)
+    try:
+        n = Plausibility(rig.model).frozen_samples
+        sc = fc.scenario(fc.fault_spec("stuck", rig, 0.5, 0.6, None))
+        tr, m, verdict = fc.run_scenario(rig, sc, 1.5)
+        assert m.detection_periods == n - 2 and m.safe_periods == n - 1
+        assert verdict["implausible_wrenches"] == int(round(0.6 / rig.period)) - (n - 2)  # every frozen one after
+        assert m.final_state in ("degraded", "stopped") and not verdict["unsafe"]
+        if name != "force-contact":
+            assert verdict["first_implausible"].startswith("frozen check")
+        _, bare, _ = fc.run_scenario(rig, sc, 1.5, supervised=False)
+        # without the checks nothing flags the reading itself; the force rig's contact supervisor (on either
+        # way) only sees its consequence, the force running away, later
+        assert bare.detection_periods is None or (name == "force-contact" and bare.detection_periods > 10 * n)
+    finally:
+        rig.close()

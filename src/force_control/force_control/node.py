@@ -36,8 +36,9 @@ answered without its wrench or estimate (timeout) counts as missing. Once the fo
 trigger, faults, stop_mode, as joint_controller's) and in the diagnostics at ERROR until reset.
 
 Parameters: :mod:`force_control.config` (``basesense param describe`` shows ranges and
-units). ``force.*``, ``safety.*``, ``gravity_feedforward`` and ``estimate_timeout`` act from the next
-sample; the law, gains, task, contact and hold parameters are checked when set (an invalid
+units). ``force.*``, ``safety.*``, ``supervisor.*``, ``plausibility.*`` (the contact estimate's wrench
+checks, ft_estimator's parameters and defaults), ``gravity_feedforward`` and ``estimate_timeout`` act
+from the next sample; the law, gains, task, contact and hold parameters are checked when set (an invalid
 combination is refused with the reason) and take effect at the next start of the force task (the
 next time-source restart), so a running contact is never switched to another law mid-push.
 """
