@@ -39,7 +39,8 @@ def test_default_limits_pass_every_fault_free_sample(name, controller, robot, du
     print(name, controller, {k: round(v, 3) for k, v in worst.items()})
     assert len(samples) == int(round(duration / (0.008 if robot == "puma550" else 0.007)))
     assert not rejected, rejected[:5]
-    assert set(worst) == {"range", "rate", "model", "torque"}
+    assert set(worst) == {"range", "rate", "model", "torque", "frozen"}
+    assert worst["frozen"] == pytest.approx(1.0 / (check.frozen_samples - 1)), "a noisy reading never repeats"
 
     # the same samples with the faults: a 50 N·m step on Mz at the middle is rejected by
     # the rate check on the PUMA; Fz -1e7 N by the range check on every arm
