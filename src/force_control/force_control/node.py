@@ -36,8 +36,9 @@ answered without its wrench or estimate (timeout) counts as missing. Once the fo
 trigger, faults, stop_mode, as joint_controller's) and in the diagnostics at ERROR until reset.
 
 Parameters: :mod:`force_control.config` (``basesense param describe`` shows ranges and
-units). ``force.*``, ``safety.*``, ``gravity_feedforward`` and ``estimate_timeout`` act from the next
-sample; the law, gains, task, contact and hold parameters are checked when set (an invalid
+units). ``force.*``, ``safety.*``, ``supervisor.*``, ``plausibility.*`` (the contact estimate's wrench
+checks, ft_estimator's parameters and defaults), ``gravity_feedforward`` and ``estimate_timeout`` act
+from the next sample; the law, gains, task, contact and hold parameters are checked when set (an invalid
 combination is refused with the reason) and take effect at the next start of the force task (the
 next time-source restart), so a running contact is never switched to another law mid-push.
 """
@@ -65,6 +66,7 @@ from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
 from force_control import config as fc
 from force_control.session import ForceSession
+from ft_estimator.plausibility import plausibility_config
 from joint_controllers.config import supervisor_config
 from joint_controllers.supervisor import EST_INVALID, EST_MISSING, EST_OK, RUNNING, Supervisor
 
@@ -172,6 +174,7 @@ class ForceControllerNode(Node):
         if self.session is not None and live:
             self.session.set_schedule(fc.schedule(values))
             self.session.set_limits(fc.safety(values))
+            self.session.set_plausibility(plausibility_config(values))
             self.session.config = replace(self.session.config, gravity_feedforward=values["gravity_feedforward"])
             if self.session.guard is not None:
                 self.session.guard.config = supervisor_config(values)
