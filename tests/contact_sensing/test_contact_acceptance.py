@@ -1,7 +1,8 @@
 """Issue 14 acceptance of contact sensing on the offline twin (experiments.contact_twin): the arm's
 true motion and the base sensor with the issue's noise (0.5 N, 0.05 N·m), the encoders quantized,
-the estimator on IDENTIFIED parameters (a seeded perturbation of the URDF's, see
-``contact_twin.perturbed_parameters``) with its band fitted on another run (``contact_twin.rig``)."""
+the estimator on IDENTIFIED parameters (``basesense identify inertial`` on the simulator's excitation
+run with the same sensor noise, ``experiments.contact_ident``, the committed
+``config/identified/<robot>_contact.yaml``) with its band fitted on another run (``contact_twin.rig``)."""
 from __future__ import annotations
 
 import numpy as np
@@ -31,6 +32,7 @@ def test_no_false_alarm_in_free_motion(robot):
     for seed, motion in enumerate(motions, start=100):
         stats, threshold = _statistics(robot, motion, seed)
         worst[motion.name] = round(float(stats.max() / threshold), 3)
+    print(robot, worst)
     assert max(worst.values()) < 1.0, worst
 
 

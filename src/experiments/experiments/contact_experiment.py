@@ -1,7 +1,8 @@
 """Experiment ``contact-detection`` (issue 14), on the offline twin (:mod:`experiments.contact_twin`).
 
 For the PUMA 550 and the Titan II, with the issue's sensor noise (0.5 N, 0.05 N·m), quantized encoders
-and the estimator on identified (perturbed, seeded) parameters with its band fitted on another run:
+and the estimator on identified parameters (`basesense identify inertial` on the simulator, experiments.contact_ident)
+with its band fitted on another run:
 
 - free motion: the detection statistic over every position experiment's motion and a multi-joint
   motion at 60 deg/s (no contact): false alarms and the largest statistic / threshold;

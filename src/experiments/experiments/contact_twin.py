@@ -8,7 +8,8 @@ loop of the position experiments (their controllers track within millidegrees). 
 base wrench of the TRUE model (URDF parameters) for that motion, plus every scripted contact
 (F, p x F) (Newton-Euler of the whole arm: exact for the given motion), plus seeded Gaussian noise;
 the encoder quantizes q. The estimator sees only the encoder and the sensor, and its model has
-the IDENTIFIED parameters (:func:`perturbed_parameters`).
+the IDENTIFIED parameters (:func:`models`: an identification run with the project's own
+``basesense identify inertial`` on the simulator's data, :mod:`experiments.contact_ident`).
 
 Motions: :func:`experiment_motions` (the position experiments' trajectories, from the catalog) and
 :func:`fast_motion` (every joint at up to 60 deg/s).
@@ -192,50 +193,20 @@ def experiment_motions(stride: float = 0.05) -> list[Motion]:
     return out
 
 
-def perturbed_parameters(model: ArmModel, seed: int, mass: float = 0.01, com: float = 0.005,
-                         inertia: float = 0.10) -> dict:
-    """A parameter document (the layout of :mod:`ft_estimator.identified`) standing for identified
-    parameters: every moving link's URDF mass scaled by 1 + N(0, ``mass``), its centre of mass moved
-    by N(0, ``com``) m per axis, its inertia's diagonal scaled by 1 + N(0, ``inertia``) (seeded).
-
-    This is NOT the output of an identification run: it is a perturbation of the size such a run
-    leaves (the base-sensor mass identification of ch. 4 recovers masses to about 1 % and first
-    moments to millimetres, inertias less well), chosen so that the estimator never has the true
-    parameters."""
-    import xml.etree.ElementTree as ET
-
-    rng = np.random.default_rng(seed)
-    root = ET.fromstring(model.urdf_xml)
-    links = {}
-    moving = {model.model.frames[f].name for f in range(len(model.model.frames))
-              if model.model.frames[f].parentJoint > 0}
-    for link in root.findall("link"):
-        name, inertial = link.get("name"), link.find("inertial")
-        if inertial is None or name not in moving:
-            continue
-        m = float(inertial.find("mass").get("value"))
-        if m < 1e-3:
-            continue
-        origin = inertial.find("origin")
-        c = np.array([float(x) for x in origin.get("xyz", "0 0 0").split()]) if origin is not None else np.zeros(3)
-        I = {k: float(inertial.find("inertia").get(k, 0.0)) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
-        scale = 1.0 + inertia * rng.normal(size=3)
-        links[name] = {"mass": m * (1.0 + mass * rng.normal()),
-                       "com": (c + com * rng.normal(size=3)).tolist(),
-                       "inertia": [I["ixx"] * scale[0], I["ixy"], I["ixz"], I["iyy"] * scale[1], I["iyz"],
-                                   I["izz"] * scale[2]]}
-    return {"links": links}
-
-
-def models(robot: str, seed: int = 7) -> tuple[ArmModel, ArmModel]:
-    """(true model, identified model) of ``robot``: the URDF, and the URDF with
-    :func:`perturbed_parameters` applied."""
-    from ft_estimator.identified import parse_parameters
+def models(robot: str) -> tuple[ArmModel, ArmModel, object]:
+    """(true model, identified model, sensor calibration) of ``robot``: the URDF, and the URDF with the
+    parameters that ``basesense identify inertial`` found on the simulator's excitation run
+    (:mod:`experiments.contact_ident`, the committed ``config/identified/<robot>_contact.yaml``)
+    applied as the contact_estimator node applies its ``parameters_file``, with the file's sensor
+    offset (:class:`ft_estimator.calibration.Calibration`)."""
+    from experiments.contact_ident import parameters_path
+    from ft_estimator.identified import load_parameters
 
     true = ArmModel.from_urdf(urdf_path(robot))
     ident = ArmModel.from_urdf(urdf_path(robot))
-    parse_parameters(perturbed_parameters(true, seed), f"perturbed({robot}, seed {seed})").apply(ident)
-    return true, ident
+    parameters = load_parameters(parameters_path(robot))
+    parameters.apply(ident)
+    return true, ident, parameters.calibration
 
 
 def record(true: ArmModel, motion: Motion, contacts=(), noise=NOISE, seed: int = 0,
@@ -328,7 +299,8 @@ TARE = 10  # samples at rest at the start of every run
 @dataclass
 class Rig:
     """One arm's contact-sensing set-up on the twin: the true and the identified model, the filter,
-    the band fitted on :func:`calibration_motion` (seeded noise), the collision geometry."""
+    the band fitted on :func:`calibration_motion` (seeded noise), the collision geometry, the
+    identified sensor calibration (offset) the residual applies to the readings."""
 
     robot: str
     true: ArmModel
@@ -336,6 +308,7 @@ class Rig:
     filter: object
     band: object
     geometry: object
+    calibration: object = None
 
 
 _RIGS: dict = {}
@@ -349,9 +322,9 @@ def rig(robot: str) -> Rig:
         from contact_sensing.residual import Band
         from ft_estimator.differentiation import FilterConfig
 
-        true, ident = models(robot)
+        true, ident, calibration = models(robot)
         fc = FilterConfig(cutoff=CUTOFF[robot])
-        partial = Rig(robot, true, ident, fc, Band(NOISE, np.zeros(6)), ArmGeometry(ident))
+        partial = Rig(robot, true, ident, fc, Band(NOISE, np.zeros(6)), ArmGeometry(ident), calibration)
         cal = residual_run(partial, calibration_motion(robot), seed=1)[TARE:]
         partial.band = fit_band(np.array([r.wrench for r in cal]), np.array([r.dynamic for r in cal]), NOISE)
         _RIGS[robot] = partial
@@ -364,7 +337,7 @@ def residual_run(r: Rig, motion: Motion, seed: int, contacts=()) -> list:
     from contact_sensing.residual import ResidualModel
 
     rec = record(r.true, motion, contacts, seed=seed)
-    model = ResidualModel(r.ident, r.band, r.filter, tare=TARE)
+    model = ResidualModel(r.ident, r.band, r.filter, r.calibration, tare=TARE)
     return [model.update(motion.t[k], rec.q_encoder[k], rec.measured[k]) for k in range(motion.t.size)]
 
 
@@ -418,8 +391,9 @@ def write_config(root: Path) -> list[Path]:
             node[leaf] = value
         doc = {"contact_estimator": {"ros__parameters": nested}}
         header = (f"# contact_estimator for {robot}: the residual band fitted by experiments.contact_twin on its\n"
-                  "# free-motion calibration run (the twin's sensor noise 0.5 N / 0.05 N·m, the twin's encoders and\n"
-                  "# perturbed 'identified' parameters). Written by `python -m experiments.contact_twin --write-config`;\n"
+                  "# free-motion calibration run (the twin's sensor noise 0.5 N / 0.05 N·m, the twin's encoders and the\n"
+                  f"# parameters identified on the simulator, config/identified/{robot}_contact.yaml: set parameters_file\n"
+                  "# to it). Written by `python -m experiments.contact_twin --write-config`;\n"
                   "# on a real arm fit the band again on a free-motion recording with its own identified parameters.\n")
         path = root / "config" / name
         path.write_text(header + yaml.safe_dump(doc, sort_keys=False))
