@@ -43,8 +43,9 @@ def compute(robot: str, samples: int) -> dict:
     for name, contacts in (("free", ()), ("contact", (ct.Contact("link_2", np.zeros(3), np.array([0, 0, -30.0]),
                                                                  float(motion.t[200]), 0.2),))):
         rec = ct.record(r.true, motion, contacts, seed=3)
-        est = ContactEstimator(ResidualModel(r.ident, r.band, r.filter, r.calibration, tare=ct.TARE), r.geometry,
-                               ContactConfig(reaction="none"))
+        est = ContactEstimator(ResidualModel(r.ident, r.band, r.filter, r.calibration, tare=ct.TARE,
+                                         matched=r.matched), r.geometry,
+                               ContactConfig(reaction="none", guard=ct.guard(r)))
         times = []
         for k in range(motion.t.size):
             t0 = time.perf_counter_ns()

@@ -12,10 +12,10 @@ from contact_sensing.estimator import ContactConfig, ContactEstimator
 from experiments import contact_twin as ct
 
 
-def _statistics(robot, motion, seed):
+def _statistics(robot, motion, seed, matched=ct.MATCHED):
     r = ct.rig(robot)
     est = ContactEstimator(None, r.geometry, ContactConfig(reaction="none"))
-    free = ct.residual_run(r, motion, seed)
+    free = ct.residual_run(r, motion, seed, matched=matched)
     stats = np.array([est.step(motion.q[k], free[k]).statistic for k in range(ct.TARE, motion.t.size)])
     return stats, est.detector.threshold
 
@@ -34,6 +34,19 @@ def test_no_false_alarm_in_free_motion(robot):
         worst[motion.name] = round(float(stats.max() / threshold), 3)
     print(robot, worst)
     assert max(worst.values()) < 1.0, worst
+
+
+@pytest.mark.parametrize("robot", ["puma550", "titan2"])
+def test_no_false_alarm_at_an_abrupt_start(robot):
+    """Every joint commanded from rest to 20 deg/s at once (a velocity step): the lag-matched residual
+    stays below the threshold; the unmatched one (measured minus predicted from the lagging filtered
+    derivatives) alarms on the same run, by far, which is the lag term the matched one removes."""
+    motion = ct.abrupt_start(robot, 20.0)
+    matched, threshold = _statistics(robot, motion, seed=5, matched=True)
+    unmatched, _ = _statistics(robot, motion, seed=5, matched=False)
+    print(robot, f"abrupt start: matched {matched.max() / threshold:.3f}, unmatched {unmatched.max() / threshold:.1f}")
+    assert matched.max() < threshold
+    assert unmatched.max() > 10.0 * threshold
 
 
 @pytest.mark.parametrize("speed", [0.0, 5.0, 20.0])

@@ -27,8 +27,9 @@ def test_a_push_on_the_simulated_arm_is_detected_isolated_and_identified(tmp_pat
                                 command_delay=0, seed=4, **{"sensor.noise_sigma": list(ct.NOISE)})
     sim = ArmSimulator(cfg)
     r = ct.rig("puma550")
-    est = ContactEstimator(ResidualModel(r.ident, r.band, r.filter, r.calibration, tare=ct.TARE), r.geometry,
-                           ContactConfig(reaction="none"))
+    est = ContactEstimator(ResidualModel(r.ident, r.band, r.filter, r.calibration, tare=ct.TARE,
+                                         matched=r.matched), r.geometry,
+                           ContactConfig(reaction="none", guard=ct.guard(r)))
     q0 = np.array(Q0)
     s = sim.sample
     states, truths = [], []

@@ -12,8 +12,8 @@ from ft_estimator.differentiation import FilterConfig
 
 #: parameters a running node takes over from the next sample (the others are read-only)
 LIVE = ("sensor.noise_sigma", "model.error", "model.relative", "detection.false_alarm_rate", "detection.alpha",
-        "detection.release", "detection.release_samples", "isolation.window", "isolation.baseline",
-        "isolation.max_miss", "reaction", "limits.links", "limits.force", "limits.default")
+        "detection.release", "detection.release_samples", "isolation.window", "isolation.baseline", "isolation.guard",
+        "isolation.max_miss", "reaction", "compliant.damping", "limits.links", "limits.force", "limits.default")
 
 
 def params() -> list[Param]:
@@ -31,6 +31,13 @@ def params() -> list[Param]:
         Param("filter.cutoff", f.cutoff, "velocity/acceleration filter (the dynamic estimator's svf) natural "
               "frequency", 0.1, 500.0, unit="Hz", read_only=True),
         Param("filter.damping", f.damping, "svf damping ratio", 0.1, 10.0, read_only=True),
+        Param("residual.matched", False, "test the lag-matched residual H(W_measured) - W_own(H q, s H q, s² H q) "
+              "(H the filter's low pass): no filter-lag term at abrupt motion starts, the contact seen through H; "
+              "false = the measured wrench minus the prediction (isolation and identification use it in both "
+              "cases)", read_only=True),
+        Param("residual.matched_cutoff", 0.0, "natural frequency of the matched residual's H (its own svf on the "
+              "positions and the same low pass on the wrench); 0 = filter.cutoff", 0.0, 500.0, unit="Hz",
+              read_only=True),
         Param("tare_samples", 10, "the mean residual of the first samples (arm at rest) is removed from all "
               "later ones; 0 = no tare", 0, 100000, unit="samples", read_only=True),
         Param("sensor.noise_sigma", [0.5, 0.5, 0.5, 0.05, 0.05, 0.05], "1-sigma noise of the base sensor "
@@ -49,10 +56,20 @@ def params() -> list[Param]:
               100000, unit="samples"),
         Param("isolation.baseline", c.baseline, "samples before the onset whose mean residual is subtracted "
               "(0 = none)", 0, 100000, unit="samples"),
+        Param("isolation.guard", c.guard, "the newest samples before the onset left out of the baseline (a "
+              "matched residual sees the contact late: about twice its filter's delay)", 0, 100000, unit="samples"),
         Param("isolation.max_miss", c.max_miss, "a line of action farther than this from every link is "
               "reported as no link", 0.0, 10.0, unit="m"),
-        Param("reaction", c.reaction, "on a contact: stop = call the stop service on every detection; limit = "
-              "only when the force exceeds the link's limit; none = report only", choices=REACTIONS),
+        Param("reaction", c.reaction, "on a contact: stop = call the stop service on every detection; compliant = "
+              "switch the controller (compliant_controller) to zero stiffness, gravity compensation only, on every "
+              "detection; limit = stop only when the force exceeds the link's limit; none = report only",
+              choices=REACTIONS),
+        Param("compliant_controller", "", "node whose parameters the compliant reaction sets through its "
+              "rcl_interfaces/srv/SetParameters service (e.g. /joint_controller): controller.<joint> = pd, "
+              "gains.<joint>.kp = 0, gains.<joint>.kd = compliant.damping for every joint (with the "
+              "controller's gravity feed-forward: gravity compensation); empty = none", read_only=True),
+        Param("compliant.damping", 0.0, "joint damping of the compliant law (0 = gravity compensation only)", 0.0,
+              1e5, unit="N·m·s/rad"),
         Param("limits.links", ["none"], "links with their own force limit (ISO/TS 15066 body regions they may "
               "strike), paired with limits.force; ['none'] = no per-link limit"),
         Param("limits.force", [0.0], "force limit of each of limits.links", 0.0, 1e6, unit="N"),
@@ -82,6 +99,7 @@ def contact_config(values: dict) -> ContactConfig:
         detector=DetectorConfig(float(values["detection.false_alarm_rate"]), float(values["detection.alpha"]),
                                 float(values["detection.release"]), int(values["detection.release_samples"])),
         window=int(values["isolation.window"]), baseline=int(values["isolation.baseline"]),
+        guard=int(values["isolation.guard"]),
         max_miss=float(values["isolation.max_miss"]), reaction=values["reaction"], limits=limits,
         default_limit=float(values["limits.default"]))
     config.validate()
@@ -91,3 +109,23 @@ def contact_config(values: dict) -> ContactConfig:
 def filter_config(values: dict) -> FilterConfig:
     """The derivative filter of the parameter ``values``."""
     return FilterConfig(cutoff=float(values["filter.cutoff"]), damping=float(values["filter.damping"]))
+
+
+def matched_config(values: dict) -> FilterConfig | None:
+    """The matched residual's H of the parameter ``values`` (None: no matched residual)."""
+    if not values["residual.matched"]:
+        return None
+    cutoff = float(values["residual.matched_cutoff"]) or float(values["filter.cutoff"])
+    return FilterConfig(cutoff=cutoff, damping=float(values["filter.damping"]))
+
+
+def compliant_parameters(joint_names, damping: float) -> dict:
+    """The controller parameters of the compliant reaction (name -> value): every joint on ``pd`` with
+    zero stiffness and ``damping`` (N·m·s/rad); with the controller's gravity feed-forward the command
+    is g(q) - damping q̇, gravity compensation: the arm yields to what pushes it."""
+    out: dict = {}
+    for name in joint_names:
+        out[f"controller.{name}"] = "pd"
+        out[f"gains.{name}.kp"] = 0.0
+        out[f"gains.{name}.kd"] = float(damping)
+    return out

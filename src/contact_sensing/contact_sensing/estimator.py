@@ -11,9 +11,11 @@ estimate comes with the detection, later ones have less noise and follow a force
 arm's response to the push, which the lagging derivative filter first misses, dies out of the window).
 
 Reaction (in the spirit of ISO/TS 15066's body-region limits): ``reaction`` ``stop`` asks for a
-stop on every detection; ``limit`` only when the identified force exceeds the limit of the link it
-is on (``limits``: link -> N, ``default_limit`` for the others); ``none`` reports only. The request
-is latched (``stop_requested``) until :meth:`ContactEstimator.clear_stop`.
+stop on every detection, ``compliant`` for the controller's switch to a compliant law (the node
+carries it out: zero stiffness, gravity compensation); ``limit`` asks for a stop only when the
+identified force exceeds the limit of the link it is on (``limits``: link -> N, ``default_limit`` for
+the others); ``none`` reports only. The request is latched (``stop_requested``) until
+:meth:`ContactEstimator.clear_stop`.
 """
 from __future__ import annotations
 
@@ -27,7 +29,7 @@ from contact_sensing.geometry import ArmGeometry
 from contact_sensing.isolation import Isolation, isolate, moved
 from contact_sensing.residual import ResidualModel
 
-REACTIONS = ("stop", "limit", "none")
+REACTIONS = ("stop", "compliant", "limit", "none")
 
 
 @dataclass(frozen=True)
@@ -37,6 +39,7 @@ class ContactConfig:
     detector: DetectorConfig = DetectorConfig()
     window: int = 16  # samples of the contact averaged for isolation and identification
     baseline: int = 25  # samples before the onset whose mean residual is the baseline (0: none)
+    guard: int = 0  # the newest samples before the onset left out of the baseline (the test's own delay)
     max_miss: float = 0.05  # m: a line missing every shape by more is "no link"
     reaction: str = "stop"
     limits: dict = field(default_factory=dict)  # link -> force limit, N
@@ -49,6 +52,8 @@ class ContactConfig:
             raise ValueError(f"window must be >= 1 sample, got {self.window}")
         if self.baseline < 0:
             raise ValueError(f"baseline must be >= 0 samples, got {self.baseline}")
+        if self.guard < 0:
+            raise ValueError(f"guard must be >= 0 samples, got {self.guard}")
         if self.reaction not in REACTIONS:
             raise ValueError(f"reaction '{self.reaction}' is not one of {list(REACTIONS)}")
         for name, value in {**self.limits, "default_limit": self.default_limit}.items():
@@ -104,7 +109,7 @@ class ContactEstimator:
         if self.residual is not None:
             self.residual.reset()
         self.detector.reset()
-        self._history: deque = deque(maxlen=max(self.config.baseline, 1))
+        self._history: deque = deque(maxlen=max(self.config.baseline + self.config.guard, 1))
         self._isolation: Isolation | None = None
         self._window: deque = deque(maxlen=self.config.window)
         self._baseline = np.zeros(6)
@@ -129,11 +134,14 @@ class ContactEstimator:
             state = ContactState(t, False, False, 0.0, self.detector.threshold, 0.0, res.wrench, res.sigma)
             self.last = state
             return state
-        det = self.detector.update(res.wrench, res.sigma)
+        det = self.detector.update(res.test, res.sigma)
         iso = None
         exceeded = stop = False
         if det.onset:
-            self._baseline = np.mean(self._history, axis=0) if self._history else np.zeros(6)
+            # a test that sees the contact late (the matched residual, through H) leaves the contact's
+            # first samples in the history: ``guard`` of them are not baseline
+            kept = list(self._history)[:max(len(self._history) - self.config.guard, 0)]
+            self._baseline = np.mean(kept, axis=0) if kept else np.zeros(6)
             self._window = deque(maxlen=self.config.window)
             self.peak_force = 0.0
         if det.detected:
@@ -149,12 +157,12 @@ class ContactEstimator:
                 else self._isolation
             self.peak_force = max(self.peak_force, float(np.linalg.norm(current[:3])))
             exceeded = self.peak_force > self.config.limit(iso.link)
-            wants = self.config.reaction == "stop" or (self.config.reaction == "limit" and exceeded)
+            wants = self.config.reaction in ("stop", "compliant") or (self.config.reaction == "limit" and exceeded)
             if wants and not self.stop_requested:
                 self.stop_requested = stop = True
         elif self.config.baseline > 0:
-            if self._history.maxlen != self.config.baseline:
-                self._history = deque(self._history, maxlen=self.config.baseline)
+            if self._history.maxlen != self.config.baseline + self.config.guard:
+                self._history = deque(self._history, maxlen=self.config.baseline + self.config.guard)
             self._history.append(res.wrench)
         state = ContactState(t, det.detected, det.onset, det.statistic, det.threshold,
                              1.0 - chi2_6_survival(det.statistic), res.wrench, res.sigma, iso,

@@ -23,8 +23,12 @@ once per joined sample. Publishes (stamp = the sample's):
 Reaction: with ``stop_service`` set (e.g. ``/joint_controller/emergency_stop`` or
 ``/arm_sim/emergency_stop``, std_srvs/Trigger), the node calls it on the sample a stop is requested
 (``reaction``: ``stop`` on every detection, ``limit`` above the link's force limit); the request is
-latched until ``~/clear_stop`` (std_srvs/Trigger). If the service is not available the failure is an
-ERROR in ``diagnostics`` and in the log, never silent. ``~/reset`` restarts the estimator (filter,
+latched until ``~/clear_stop`` (std_srvs/Trigger). ``reaction: compliant`` instead sets the parameters
+of ``compliant_controller`` (its standard rcl_interfaces/srv/SetParameters service) on the detecting
+sample: every joint on ``pd`` with kp = 0 and kd = ``compliant.damping``, which with the controller's
+gravity feed-forward is gravity compensation (the arm yields to the contact); a refused parameter is an
+error. If the service is not available the failure is an ERROR in ``diagnostics`` and in the log,
+never silent. ``~/reset`` restarts the estimator (filter,
 tare, detection). Thresholds, band, limits and the reaction can be changed live (``ros2 param set``).
 """
 from __future__ import annotations
@@ -37,7 +41,9 @@ from collections import deque
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped, WrenchStamped
+from rcl_interfaces.srv import SetParameters
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
@@ -48,7 +54,8 @@ from basesense_ros.params import ParamSet
 from basesense_ros.qos import loop_qos
 from basesense_ros.spin import main as spin_main
 from basesense_ros.stamp_join import StampJoin
-from contact_sensing.config import LIVE, band, contact_config, filter_config, params
+from contact_sensing.config import (LIVE, band, compliant_parameters, contact_config, filter_config, matched_config,
+                                    params)
 from contact_sensing.estimator import ContactEstimator
 from contact_sensing.geometry import ArmGeometry
 from contact_sensing.residual import ResidualModel
@@ -78,7 +85,7 @@ class ContactEstimatorNode(Node):
         self.geometry = ArmGeometry(self.model)
         values = self.params.values
         self.residual = ResidualModel(self.model, band(values), filter_config(values), calibration,
-                                      tare=int(values["tare_samples"]))
+                                      tare=int(values["tare_samples"]), matched=matched_config(values))
         self.estimator = ContactEstimator(self.residual, self.geometry, contact_config(values))
         self.join = StampJoin((WRENCH, JOINT_STATES), int(round(values["stamp_tolerance"] * 1e9)))
         self.malformed = {JOINT_STATES: 0, WRENCH: 0}
@@ -102,6 +109,10 @@ class ContactEstimatorNode(Node):
         self.create_service(Trigger, "~/reset", self._srv_reset)
         self.stop_client = (self.create_client(Trigger, self.params["stop_service"])
                             if self.params["stop_service"] else None)
+        controller = self.params["compliant_controller"].rstrip("/")
+        self.compliant_service = f"{controller}/set_parameters" if controller else ""
+        self.compliant_client = (self.create_client(SetParameters, self.compliant_service)
+                                 if controller else None)
         self.create_timer(1.0, self._publish_diagnostics)
         self.get_logger().info(
             f"contact_estimator: {self.model.source}, links with geometry {self.geometry.links}, end effector "
@@ -238,6 +249,9 @@ class ContactEstimatorNode(Node):
 
     def _call_stop(self, stamp: int, link, force: float) -> None:
         what = f"contact on {link or 'no link'} ({force:.1f} N) at {stamp * 1e-9:.6f} s"
+        if self.params["reaction"] == "compliant":
+            self._call_compliant(stamp, what)
+            return
         if self.stop_client is None:
             self.get_logger().warn(f"{what}: stop requested, no stop_service configured")
             return
@@ -249,6 +263,37 @@ class ContactEstimatorNode(Node):
         future = self.stop_client.call_async(Trigger.Request())
         future.add_done_callback(self._stop_done)
         self.get_logger().error(f"{what}: called {self.params['stop_service']}")
+
+    def compliant_parameters(self) -> list:
+        """The controller parameters of the compliant law (:func:`contact_sensing.config.compliant_parameters`)."""
+        values = compliant_parameters(self.joint_names, float(self.params["compliant.damping"]))
+        return [Parameter(name, value=value) for name, value in values.items()]
+
+    def _call_compliant(self, stamp: int, what: str) -> None:
+        if self.compliant_client is None:
+            self.stop_error = f"{what}: compliant reaction requested, no compliant_controller configured"
+            self._warn("stop", self.stop_error, error=True)
+            return
+        if not self.compliant_client.service_is_ready():
+            self.stop_error = f"compliant reaction: {self.compliant_service} not available"
+            self._warn("stop", f"{what}: {self.stop_error}", error=True)
+            return
+        self.stop_calls.append(f"{stamp * 1e-9:.9f}")
+        request = SetParameters.Request(parameters=[p.to_parameter_msg() for p in self.compliant_parameters()])
+        future = self.compliant_client.call_async(request)
+        future.add_done_callback(self._compliant_done)
+        self.get_logger().error(f"{what}: compliant law set through {self.compliant_service}")
+
+    def _compliant_done(self, future) -> None:
+        try:
+            results = future.result().results
+        except Exception as err:  # a service failure is reported, never raised into the executor
+            self.stop_error = f"compliant reaction: {self.compliant_service} call failed: {err}"
+        else:
+            refused = [f"{p.name}: {r.reason}" for p, r in zip(self.compliant_parameters(), results) if not r.successful]
+            self.stop_error = f"compliant reaction refused: {'; '.join(refused)}" if refused else ""
+        if self.stop_error:
+            self.get_logger().error(self.stop_error)
 
     def _stop_done(self, future) -> None:
         try:

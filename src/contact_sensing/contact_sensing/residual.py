@@ -19,6 +19,22 @@ the lag of the filtered derivatives). Because the derivatives lag by about 2 zet
 delay), |W_dyn,i| in the band is its envelope: the largest |W_dyn,i| over the last ``hold`` seconds
 (default twice that delay), so that the band does not collapse while the true inertial wrench is
 still large but the lagging prediction crosses zero.
+
+The filtered derivatives lag (about 2 zeta / wn), so in r the true inertial wrench meets a late
+prediction: at an abrupt start (a velocity step; the acceleration jumps within a period) the lag term
+W_dyn(q̈) - W_dyn(q̈_filtered) is the whole inertial wrench and alarms (PUMA, every joint to 20 deg/s at
+once: the statistic 400 x its threshold). The **lag-matched residual** removes that term: the measured
+wrench goes through the same low pass H(s) = wn² / (s² + 2 zeta wn s + wn²) (the svf, the same
+discretisation) whose derivatives the prediction uses, and the prediction is made at the filtered
+state (H q, s H q, s² H q):
+
+    r_H = H[W_measured] - W_own(H q, s H q, s² H q) = H[sum_k (F_k, p_k x F_k)] + noise + model error,
+
+exact for the parts of W_own linear in (q̇, q̈) at a slowly changing configuration, the rest (the
+products of velocities, the configuration's change within the filter's memory) is model error of
+second order. The contact is seen through H (a step reaches 1 - (1 + wn t) e^(-wn t) of its size),
+and H also low-passes the sensor's noise. Detection tests r_H (``Residual.test``); isolation and
+identification keep the unfiltered r (the force's full size at once).
 """
 from __future__ import annotations
 
@@ -57,6 +73,12 @@ class Residual:
     sigma: np.ndarray
     velocity: np.ndarray
     acceleration: np.ndarray
+    matched: np.ndarray | None = None  # the lag-matched residual H (W_measured - W_own) (``matched`` mode)
+
+    @property
+    def test(self) -> np.ndarray:
+        """The residual the detection tests: the lag-matched one when there is one, else ``wrench``."""
+        return self.wrench if self.matched is None else self.matched
 
 
 class ResidualModel:
@@ -70,15 +92,23 @@ class ResidualModel:
     inertial load; the bias it leaves on real accelerations is part of the band's relative term.
     ``tare``: the mean residual of the first ``tare`` samples (taken at rest) is removed from every
     later one (a sensor offset and the gravity-model error at the start pose); 0: no tare.
+    ``matched`` (a :class:`FilterConfig`, True = ``filter_config``, None = off): each sample also gets the
+    lag-matched residual (module docstring, ``Residual.matched``), which the detection tests; the band's
+    inertial term then comes from its prediction. The deadband does not apply to it.
     """
 
     def __init__(self, model, band: Band, filter_config: FilterConfig = FilterConfig(), calibration=None,
-                 tare: int = 0, hold: float | None = None, deadband=0.0):
+                 tare: int = 0, hold: float | None = None, deadband=0.0, matched: FilterConfig | bool | None = None):
         self.model = model
         self.band = band
         self.hold = 2.0 * 2.0 * filter_config.damping / (2 * np.pi * filter_config.cutoff) if hold is None else hold
         self.calibration = calibration
         self.filter = Differentiator(filter_config, model.nq)
+        # the matched residual's H: its own svf on q (H q, s H q, s² H q) and the same H on the wrench
+        self.matched = filter_config if matched is True else (matched or None)
+        if self.matched is not None:
+            self.matched_filter = Differentiator(self.matched, model.nq)
+            self.wrench_filter = Differentiator(self.matched, 6)
         self.tare_samples = int(tare)
         self.deadband = np.broadcast_to(np.asarray(deadband, dtype=float), (model.nq,)).copy()
         self.reset()
@@ -86,9 +116,14 @@ class ResidualModel:
     def reset(self) -> None:
         """Forget the filter state and the tare."""
         self.filter.reset()
+        if self.matched is not None:
+            self.matched_filter.reset()
+            self.wrench_filter.reset()
         self._tare_sum = np.zeros(6)
         self._tare_n = 0
         self.offset = np.zeros(6)
+        self._tare_matched = np.zeros(6)
+        self.offset_matched = np.zeros(6)
         self._envelope: deque = deque()
 
     def envelope(self, t: float, dynamic: np.ndarray) -> np.ndarray:
@@ -113,13 +148,26 @@ class ResidualModel:
         predicted = self.model.base_wrench(q, v, a)
         dynamic = predicted - self.model.base_wrench(q, np.zeros_like(q), np.zeros_like(q))
         r = w - predicted
+        matched = None
+        if self.matched is not None:  # both sides through H(s): the measured wrench, the prediction at (H q, s H q, s² H q)
+            vm, am = self.matched_filter.update(t, q)
+            self.wrench_filter.update(t, w)
+            qf = self.matched_filter.position
+            matched_prediction = self.model.base_wrench(qf, vm, am)
+            matched = self.wrench_filter.position - matched_prediction
+            dynamic = matched_prediction - self.model.base_wrench(qf, np.zeros_like(q), np.zeros_like(q))
         if self._tare_n < self.tare_samples:
             self._tare_sum += r
             self._tare_n += 1
             self.offset = self._tare_sum / self._tare_n
+            if matched is not None:
+                self._tare_matched += matched
+                self.offset_matched = self._tare_matched / self._tare_n
         r = r - self.offset
+        if matched is not None:
+            matched = matched - self.offset_matched
         envelope = self.envelope(t, dynamic)
-        return Residual(t, r, predicted, envelope, self.band.sigma(envelope), v.copy(), a.copy())
+        return Residual(t, r, predicted, envelope, self.band.sigma(envelope), v.copy(), a.copy(), matched)
 
     @property
     def tared(self) -> bool:

@@ -52,7 +52,7 @@ def free_motion(robot: str, motions, seed: int) -> dict:
     r = ct.rig(robot)
     out = {}
     for i, motion in enumerate(motions):
-        est = ContactEstimator(None, r.geometry, ContactConfig(reaction="none"))
+        est = ContactEstimator(None, r.geometry, ContactConfig(reaction="none", guard=ct.guard(r)))
         free = ct.residual_run(r, motion, seed + i)
         worst, alarms = 0.0, 0
         for k in range(ct.TARE, motion.t.size):

@@ -125,6 +125,21 @@ def fast_motion(robot: str, speed_deg_s: float = 60.0, duration: float = 6.0, ra
     return Motion(f"{robot}-multi-joint-{speed_deg_s:g}deg_s", robot, t, q, v, a)
 
 
+def abrupt_start(robot: str, speed_deg_s: float, duration: float = 3.0, start: float = 0.5) -> Motion:
+    """An abrupt start: from rest, every joint commanded at once to ``speed_deg_s`` (alternating signs)
+    from ``start`` s on, a velocity step in the desired motion; the servo's acceleration jumps to
+    about wn x speed (PUMA at 20 deg/s: 14 rad/s² within one period), unlike :func:`fast_motion`'s
+    smooth start."""
+    spec = ROBOTS[robot]
+    period = spec["period"]
+    q0 = np.array(spec["q0"])
+    t = np.arange(int(round(duration / period))) * period
+    sign = np.where(np.arange(q0.size) % 2, -1.0, 1.0)
+    desired = q0 + speed_deg_s * DEG * sign * np.clip(t - start, 0.0, None)[:, None]
+    q, v, a = servo(desired, period)
+    return Motion(f"{robot}-abrupt-start-{speed_deg_s:g}deg_s", robot, t, q, v, a)
+
+
 def calibration_motion(robot: str, speed_deg_s: float = 60.0, duration: float = 16.0, seed: int = 11) -> Motion:
     """The free-motion run the residual band is fitted on (``contact_sensing.calibrate``): every joint
     a sum of two sines (1.3 and 3.1 rad/s, seeded phases; not the frequencies of :func:`fast_motion`),
@@ -242,12 +257,16 @@ def contact_point(model: ArmModel, q, contact: Contact) -> np.ndarray:
     return ps[body - 1] + Rs[body - 1] @ np.asarray(contact.point, float)
 
 
-def with_contact(residual, wrench):
+def with_contact(residual, wrench, matched=None):
     """The residual of the same sample with the contact wrench (6,) added to the measurement: the
-    residual is linear in the measured wrench (the prediction depends on q only)."""
+    residual is linear in the measured wrench (the prediction depends on q only); ``matched`` the
+    contact wrench through the matched residual's filter H (``ResidualModel(matched=True)``)."""
     from dataclasses import replace
 
-    return replace(residual, wrench=residual.wrench + np.asarray(wrench, float))
+    if residual.matched is None:
+        return replace(residual, wrench=residual.wrench + np.asarray(wrench, float))
+    return replace(residual, wrench=residual.wrench + np.asarray(wrench, float),
+                   matched=residual.matched + np.asarray(matched, float))
 
 
 def random_contact(geometry, motion: Motion, rng: np.random.Generator, force_range=(10.0, 100.0),
@@ -293,7 +312,13 @@ def random_contact(geometry, motion: Motion, rng: np.random.Generator, force_ran
 #: the derivative filter of each arm (the svf's cutoff): 5 Hz on the PUMA's 1e-4 rad encoders; 2 Hz on
 #: the Titan's 1.5e-3 rad ones, whose quantization steps a faster filter turns into acceleration ripple
 CUTOFF = {"puma550": 5.0, "titan2": 2.0}
+#: the matched residual's H (detection, ``ResidualModel(matched=...)``): 10 Hz on the PUMA (a 10 N contact
+#: through H reaches the threshold within 3 periods; at 5 Hz not always), the Titan's 2 Hz
+MATCHED_CUTOFF = {"puma550": 10.0, "titan2": 2.0}
 TARE = 10  # samples at rest at the start of every run
+#: both arms test the lag-matched residual (``ResidualModel(matched=True)``): an unmatched one alarms at
+#: abrupt motion starts (the derivative filter's lag leaves the inertial wrench unpredicted)
+MATCHED = True
 
 
 @dataclass
@@ -309,6 +334,7 @@ class Rig:
     band: object
     geometry: object
     calibration: object = None
+    matched: object = None  # the matched residual's H (FilterConfig)
 
 
 _RIGS: dict = {}
@@ -324,39 +350,57 @@ def rig(robot: str) -> Rig:
 
         true, ident, calibration = models(robot)
         fc = FilterConfig(cutoff=CUTOFF[robot])
-        partial = Rig(robot, true, ident, fc, Band(NOISE, np.zeros(6)), ArmGeometry(ident), calibration)
+        partial = Rig(robot, true, ident, fc, Band(NOISE, np.zeros(6)), ArmGeometry(ident), calibration,
+                      FilterConfig(cutoff=MATCHED_CUTOFF[robot]))
         cal = residual_run(partial, calibration_motion(robot), seed=1)[TARE:]
-        partial.band = fit_band(np.array([r.wrench for r in cal]), np.array([r.dynamic for r in cal]), NOISE)
+        partial.band = fit_band(np.array([r.test for r in cal]), np.array([r.dynamic for r in cal]), NOISE)
         _RIGS[robot] = partial
     return _RIGS[robot]
 
 
-def residual_run(r: Rig, motion: Motion, seed: int, contacts=()) -> list:
+def guard(r: Rig) -> int:
+    """``ContactConfig.guard`` of the rig: twice the matched residual's delay 2 zeta / wn in samples (the
+    contact's first samples, which its test sees late, stay out of the baseline); 0 unmatched."""
+    if not MATCHED:
+        return 0
+    wn = 2.0 * np.pi * r.matched.cutoff
+    return int(np.ceil(2.0 * 2.0 * r.matched.damping / wn / ROBOTS[r.robot]["period"]))
+
+
+def residual_run(r: Rig, motion: Motion, seed: int, contacts=(), matched: bool = MATCHED) -> list:
     """The per-sample residuals (``contact_sensing.residual.Residual``) of ``motion`` recorded with
     ``contacts`` and seeded noise, as the node computes them."""
     from contact_sensing.residual import ResidualModel
 
     rec = record(r.true, motion, contacts, seed=seed)
-    model = ResidualModel(r.ident, r.band, r.filter, r.calibration, tare=TARE)
+    model = ResidualModel(r.ident, r.band, r.filter, r.calibration, tare=TARE, matched=r.matched if matched else None)
     return [model.update(motion.t[k], rec.q_encoder[k], rec.measured[k]) for k in range(motion.t.size)]
 
 
 def contact_trial(r: Rig, motion: Motion, free: list, contact: Contact, k0: int, config=None,
-                  pre: int = 30, post: int = 24) -> dict:
+                  pre: int | None = None, post: int = 24) -> dict:
     """One contact from sample k0 on, added to the free-motion residuals ``free`` (exact: the residual
     is linear in the measured wrench, :func:`with_contact`), the estimator run from ``pre`` samples
     before to ``post`` after the onset. Returns the detection latency (samples from the onset to the
     first detected sample; None if never, or if it fired before the onset: then ``false_alarm``), the
     last state's isolation and peak force, and the truth (link, point and force at the last sample)."""
     from contact_sensing.estimator import ContactConfig, ContactEstimator
+    from ft_estimator.differentiation import Differentiator
 
-    est = ContactEstimator(None, r.geometry, config or ContactConfig(reaction="none"))
+    config = config or ContactConfig(reaction="none", guard=guard(r))
+    est = ContactEstimator(None, r.geometry, config)
+    pre = config.baseline + config.guard + 5 if pre is None else pre
+    shaper = Differentiator(r.matched, 6)  # the matched residual's H on the contact wrench (zero before the onset)
     latency, false_alarm, state, p = None, False, None, None
     for k in range(max(k0 - pre, TARE), min(k0 + post + 1, motion.t.size)):
         res = free[k]
+        wc = np.zeros(6)
         if k >= k0:
             p = contact_point(r.true, motion.q[k], contact)
-            res = with_contact(res, np.concatenate([contact.force, np.cross(p, contact.force)]))
+            wc = np.concatenate([contact.force, np.cross(p, contact.force)])
+        shaper.update(motion.t[k], wc)
+        if k >= k0:
+            res = with_contact(res, wc, shaper.position)
         state = est.step(motion.q[k], res)
         if state.detected and latency is None:
             if k < k0:
@@ -370,7 +414,8 @@ def contact_trial(r: Rig, motion: Motion, free: list, contact: Contact, k0: int,
 def node_parameters(robot: str) -> dict:
     """contact_estimator parameters of ``robot`` from its :class:`Rig`: the filter and the fitted band."""
     r = rig(robot)
-    return {"robot": robot, "filter.cutoff": float(r.filter.cutoff), "tare_samples": TARE,
+    return {"robot": robot, "filter.cutoff": float(r.filter.cutoff), "residual.matched": MATCHED,
+            "residual.matched_cutoff": float(r.matched.cutoff), "isolation.guard": guard(r), "tare_samples": TARE,
             "sensor.noise_sigma": [float(x) for x in r.band.sensor],
             "model.error": [round(float(x), 4) for x in r.band.model], "model.relative": round(float(r.band.relative), 4)}
 

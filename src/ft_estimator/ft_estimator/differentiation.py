@@ -104,6 +104,14 @@ class Differentiator:
         self.velocity = np.zeros(self.n)
         self.acceleration = np.zeros(self.n)
 
+    @property
+    def position(self) -> np.ndarray:
+        """The ``svf``'s filtered position x1 = H(s) q (n,), whose derivatives are the velocity and
+        acceleration (``savgol``: the newest sample)."""
+        if self.config.method == "svf":
+            return self._x[0].copy()
+        return self._hist_q[-1].copy() if self._hist_q else np.zeros(self.n)
+
     def update(self, t: float, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Velocity (rad/s) and acceleration (rad/s²), (n,) each, after the sample q (rad) at time t (s)."""
         q = np.asarray(q, dtype=float)
