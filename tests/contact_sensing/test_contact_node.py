@@ -130,3 +130,91 @@ def test_contact_detected_isolated_and_the_stop_called_within_one_period(tmp_pat
         probe.close()
         node.stop()
         assert pid_gone(node.pid)
+
+
+def test_compliant_reaction_sets_the_controllers_parameters(tmp_path, domain):
+    """reaction compliant: on the detecting sample the node calls the controller's standard
+    rcl_interfaces/srv/SetParameters with every joint on pd, kp 0, kd = compliant.damping (before the
+    next sample); a refused parameter is an ERROR in diagnostics with the controller's reason."""
+    import rclpy
+    from rcl_interfaces.msg import SetParametersResult
+
+    model = ArmModel.from_urdf(urdf_path("puma550"))
+    names = model.joint_names
+    q = np.array([-3.1416, 0.0, -1.5708, 0.0, 0.0])
+    zero = np.zeros(5)
+    rest = model.base_wrench(q, zero, zero)
+    X = model.frame_placement(q, "link_2")
+    top = np.asarray(X.translation) + np.asarray(X.rotation) @ np.array([-0.215, 0.265, 0.07])
+    F = np.array([0.0, 0.0, -40.0])
+    contact = np.concatenate([F, np.cross(top, F)])
+    node = NodeProcess("contact_sensing", "contact_estimator", [
+        "--ros-args", "-p", "robot:=puma550", "-p", "compliant_controller:=/fake_controller",
+        "-p", "compliant.damping:=2.5", "-p", "model.error:=[0.2, 0.2, 0.2, 0.05, 0.05, 0.05]",
+        "-p", "reaction:=compliant"], domain, tmp_path / "contact_estimator.log")
+    probe = Probe(domain, "probe")
+    calls, got, diag, sent = [], [], [], []
+    refuse = {"on": False}
+
+    def on_set(request, response):
+        calls.append((len(sent), {p.name: Parameter.from_parameter_msg(p).value for p in request.parameters}))
+        response.results = [SetParametersResult(successful=not refuse["on"], reason="" if not refuse["on"]
+                                                else "controller busy") for _ in request.parameters]
+        return response
+
+    controller = rclpy.create_node("fake_controller", context=probe.context, start_parameter_services=False)
+    probe.executor.add_node(controller)
+    try:
+        controller.create_service(SetParameters, "/fake_controller/set_parameters", on_set)
+        n = probe.node
+        sub = n.create_subscription(DiagnosticArray, "contact", got.append, QOS)
+        n.create_subscription(DiagnosticArray, "diagnostics", diag.append, QOS)
+        js_pub = n.create_publisher(JointState, "joint_states", QOS)
+        w_pub = n.create_publisher(WrenchStamped, "base_wrench", QOS)
+        assert probe.spin_until(lambda: sub.get_publisher_count() > 0 and js_pub.get_subscription_count() > 0
+                                and w_pub.get_subscription_count() > 0, 30), node.output()
+        assert probe.spin_until(lambda: controller.count_clients("/fake_controller/set_parameters") > 0, 30)
+        rng = np.random.default_rng(3)
+
+        def send(k, extra=np.zeros(6)):
+            stamp = m.time_from_ns(k * PERIOD_NS)
+            js_pub.publish(m.joint_state(names, stamp, q))
+            w_pub.publish(m.wrench_stamped(rest + extra + rng.normal(size=6) * NOISE, "base_ft_sensor", stamp))
+            sent.append(k)
+            assert probe.spin_until(lambda: got and _stamp(got[-1]) == k * PERIOD_NS, 10), node.output()
+
+        onset = 30
+        for k in range(onset):
+            send(k)
+        assert not calls
+        send(onset, contact)
+        assert _values(got[-1])["detected"] == "True"
+        assert probe.spin_until(lambda: calls, 10), node.output()
+        when, values = calls[0]
+        assert when == onset + 1  # before the next sample
+        expected = {}
+        for name in names:
+            expected.update({f"controller.{name}": "pd", f"gains.{name}.kp": 0.0, f"gains.{name}.kd": 2.5})
+        assert values == expected
+        for k in range(onset + 1, onset + 5):
+            send(k, contact)
+        assert len(calls) == 1, "latched: called once"
+        # a refused switch is an error with the controller's reason (after a clear and a new contact)
+        refuse["on"] = True
+        clear = n.create_client(Trigger, "/contact_estimator/clear_stop")
+        assert clear.wait_for_service(timeout_sec=30)
+        future = clear.call_async(Trigger.Request())
+        assert probe.spin_until(future.done, 10)
+        for k in range(onset + 5, onset + 25):
+            send(k)  # the contact ends, the detection releases
+        send(onset + 25, contact)
+        assert probe.spin_until(lambda: len(calls) == 2, 10), node.output()
+        assert probe.spin_until(lambda: any(s.name == "contact_estimator" and s.level == DiagnosticStatus.ERROR
+                                            and "controller busy" in s.message for d in diag for s in d.status),
+                                10), node.output()
+    finally:
+        probe.executor.remove_node(controller)
+        controller.destroy_node()
+        probe.close()
+        node.stop()
+        assert pid_gone(node.pid)
