@@ -12,7 +12,7 @@ from contact_sensing.estimator import ContactConfig, ContactEstimator
 from experiments import contact_twin as ct
 
 
-def _statistics(robot, motion, seed, matched=ct.MATCHED):
+def _statistics(robot, motion, seed, matched=None):
     r = ct.rig(robot)
     est = ContactEstimator(None, r.geometry, ContactConfig(reaction="none"))
     free = ct.residual_run(r, motion, seed, matched=matched)

@@ -367,9 +367,10 @@ def guard(r: Rig) -> int:
     return int(np.ceil(2.0 * 2.0 * r.matched.damping / wn / ROBOTS[r.robot]["period"]))
 
 
-def residual_run(r: Rig, motion: Motion, seed: int, contacts=(), matched: bool = MATCHED) -> list:
+def residual_run(r: Rig, motion: Motion, seed: int, contacts=(), matched: bool | None = None) -> list:
     """The per-sample residuals (``contact_sensing.residual.Residual``) of ``motion`` recorded with
-    ``contacts`` and seeded noise, as the node computes them."""
+    ``contacts`` and seeded noise, as the node computes them (``matched`` None: :data:`MATCHED`)."""
+    matched = MATCHED if matched is None else matched
     from contact_sensing.residual import ResidualModel
 
     rec = record(r.true, motion, contacts, seed=seed)
