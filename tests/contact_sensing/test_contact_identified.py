@@ -42,7 +42,7 @@ def test_committed_parameters_are_identified_not_true(robot):
 
 @pytest.mark.slow
 def test_puma_parameters_are_reproduced_by_the_identification(tmp_path):
-    """The identification run again (about 25 s): the committed PUMA file's base parameters."""
+    """The identification run again (about 28 s): the committed PUMA file's base parameters."""
     ci.identify("puma550", tmp_path / "p.yaml")
     fresh = yaml.safe_load((tmp_path / "p.yaml").read_text())
     committed = yaml.safe_load(ci.parameters_path("puma550").read_text())

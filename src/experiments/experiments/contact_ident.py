@@ -12,7 +12,7 @@ command's own pipeline (:func:`identification.pipeline.inertial_from_files`, the
 and ``--sensor-bandwidth 30``), so the file is what the command writes.
 
 The files are committed (``config/identified/<robot>_contact.yaml``, written by
-``python -m experiments.contact_ident``; PUMA about 20 s, Titan about 35 s on this machine) and
+``python -m experiments.contact_ident``; PUMA 28 s, Titan 38 s on this machine) and
 read by :func:`experiments.contact_twin.models`; the CSV recording goes to a temporary directory.
 """
 from __future__ import annotations
