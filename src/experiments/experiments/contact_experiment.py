@@ -202,7 +202,7 @@ def run(out: Path, contacts: int = 200, seed: int = 1, per_cell: int = 10, per_e
            "wall_time_s": round(time.monotonic() - started, 2),
            "parameters": {"noise_sigma": ct.NOISE.tolist(), "contacts": contacts, "per_cell": per_cell,
                           "per_experiment": per_experiment, "forces_N": list(FORCES), "speeds_deg_s": list(SPEEDS),
-                          "identified": "URDF parameters perturbed (mass 1 %, COM 5 mm, inertia 10 %, seeded)",
+                          "identified": "basesense identify inertial on the simulator (experiments.contact_ident)",
                           "details": details},
            "controllers": controllers,
            "thesis": {"source": "none (beyond the thesis); issue 14 acceptance"},
