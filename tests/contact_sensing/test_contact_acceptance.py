@@ -1,7 +1,8 @@
 """Issue 14 acceptance of contact sensing on the offline twin (experiments.contact_twin): the arm's
 true motion and the base sensor with the issue's noise (0.5 N, 0.05 N·m), the encoders quantized,
-the estimator on IDENTIFIED parameters (a seeded perturbation of the URDF's, see
-``contact_twin.perturbed_parameters``) with its band fitted on another run (``contact_twin.rig``)."""
+the estimator on IDENTIFIED parameters (``basesense identify inertial`` on the simulator's excitation
+run with the same sensor noise, ``experiments.contact_ident``, the committed
+``config/identified/<robot>_contact.yaml``) with its band fitted on another run (``contact_twin.rig``)."""
 from __future__ import annotations
 
 import numpy as np
@@ -11,10 +12,10 @@ from contact_sensing.estimator import ContactConfig, ContactEstimator
 from experiments import contact_twin as ct
 
 
-def _statistics(robot, motion, seed):
+def _statistics(robot, motion, seed, matched=None):
     r = ct.rig(robot)
     est = ContactEstimator(None, r.geometry, ContactConfig(reaction="none"))
-    free = ct.residual_run(r, motion, seed)
+    free = ct.residual_run(r, motion, seed, matched=matched)
     stats = np.array([est.step(motion.q[k], free[k]).statistic for k in range(ct.TARE, motion.t.size)])
     return stats, est.detector.threshold
 
@@ -31,7 +32,21 @@ def test_no_false_alarm_in_free_motion(robot):
     for seed, motion in enumerate(motions, start=100):
         stats, threshold = _statistics(robot, motion, seed)
         worst[motion.name] = round(float(stats.max() / threshold), 3)
+    print(robot, worst)
     assert max(worst.values()) < 1.0, worst
+
+
+@pytest.mark.parametrize("robot", ["puma550", "titan2"])
+def test_no_false_alarm_at_an_abrupt_start(robot):
+    """Every joint commanded from rest to 20 deg/s at once (a velocity step): the lag-matched residual
+    stays below the threshold; the unmatched one (measured minus predicted from the lagging filtered
+    derivatives) alarms on the same run, by far, which is the lag term the matched one removes."""
+    motion = ct.abrupt_start(robot, 20.0)
+    matched, threshold = _statistics(robot, motion, seed=5, matched=True)
+    unmatched, _ = _statistics(robot, motion, seed=5, matched=False)
+    print(robot, f"abrupt start: matched {matched.max() / threshold:.3f}, unmatched {unmatched.max() / threshold:.1f}")
+    assert matched.max() < threshold
+    assert unmatched.max() > 10.0 * threshold
 
 
 @pytest.mark.parametrize("speed", [0.0, 5.0, 20.0])

@@ -1,7 +1,8 @@
 """Experiment ``contact-detection`` (issue 14), on the offline twin (:mod:`experiments.contact_twin`).
 
 For the PUMA 550 and the Titan II, with the issue's sensor noise (0.5 N, 0.05 N·m), quantized encoders
-and the estimator on identified (perturbed, seeded) parameters with its band fitted on another run:
+and the estimator on identified parameters (`basesense identify inertial` on the simulator, experiments.contact_ident)
+with its band fitted on another run:
 
 - free motion: the detection statistic over every position experiment's motion and a multi-joint
   motion at 60 deg/s (no contact): false alarms and the largest statistic / threshold;
@@ -51,7 +52,7 @@ def free_motion(robot: str, motions, seed: int) -> dict:
     r = ct.rig(robot)
     out = {}
     for i, motion in enumerate(motions):
-        est = ContactEstimator(None, r.geometry, ContactConfig(reaction="none"))
+        est = ContactEstimator(None, r.geometry, ContactConfig(reaction="none", guard=ct.guard(r)))
         free = ct.residual_run(r, motion, seed + i)
         worst, alarms = 0.0, 0
         for k in range(ct.TARE, motion.t.size):
@@ -201,7 +202,7 @@ def run(out: Path, contacts: int = 200, seed: int = 1, per_cell: int = 10, per_e
            "wall_time_s": round(time.monotonic() - started, 2),
            "parameters": {"noise_sigma": ct.NOISE.tolist(), "contacts": contacts, "per_cell": per_cell,
                           "per_experiment": per_experiment, "forces_N": list(FORCES), "speeds_deg_s": list(SPEEDS),
-                          "identified": "URDF parameters perturbed (mass 1 %, COM 5 mm, inertia 10 %, seeded)",
+                          "identified": "basesense identify inertial on the simulator (experiments.contact_ident)",
                           "details": details},
            "controllers": controllers,
            "thesis": {"source": "none (beyond the thesis); issue 14 acceptance"},

@@ -8,7 +8,8 @@ loop of the position experiments (their controllers track within millidegrees). 
 base wrench of the TRUE model (URDF parameters) for that motion, plus every scripted contact
 (F, p x F) (Newton-Euler of the whole arm: exact for the given motion), plus seeded Gaussian noise;
 the encoder quantizes q. The estimator sees only the encoder and the sensor, and its model has
-the IDENTIFIED parameters (:func:`perturbed_parameters`).
+the IDENTIFIED parameters (:func:`models`: an identification run with the project's own
+``basesense identify inertial`` on the simulator's data, :mod:`experiments.contact_ident`).
 
 Motions: :func:`experiment_motions` (the position experiments' trajectories, from the catalog) and
 :func:`fast_motion` (every joint at up to 60 deg/s).
@@ -124,6 +125,21 @@ def fast_motion(robot: str, speed_deg_s: float = 60.0, duration: float = 6.0, ra
     return Motion(f"{robot}-multi-joint-{speed_deg_s:g}deg_s", robot, t, q, v, a)
 
 
+def abrupt_start(robot: str, speed_deg_s: float, duration: float = 3.0, start: float = 0.5) -> Motion:
+    """An abrupt start: from rest, every joint commanded at once to ``speed_deg_s`` (alternating signs)
+    from ``start`` s on, a velocity step in the desired motion; the servo's acceleration jumps to
+    about wn x speed (PUMA at 20 deg/s: 14 rad/s² within one period), unlike :func:`fast_motion`'s
+    smooth start."""
+    spec = ROBOTS[robot]
+    period = spec["period"]
+    q0 = np.array(spec["q0"])
+    t = np.arange(int(round(duration / period))) * period
+    sign = np.where(np.arange(q0.size) % 2, -1.0, 1.0)
+    desired = q0 + speed_deg_s * DEG * sign * np.clip(t - start, 0.0, None)[:, None]
+    q, v, a = servo(desired, period)
+    return Motion(f"{robot}-abrupt-start-{speed_deg_s:g}deg_s", robot, t, q, v, a)
+
+
 def calibration_motion(robot: str, speed_deg_s: float = 60.0, duration: float = 16.0, seed: int = 11) -> Motion:
     """The free-motion run the residual band is fitted on (``contact_sensing.calibrate``): every joint
     a sum of two sines (1.3 and 3.1 rad/s, seeded phases; not the frequencies of :func:`fast_motion`),
@@ -192,50 +208,20 @@ def experiment_motions(stride: float = 0.05) -> list[Motion]:
     return out
 
 
-def perturbed_parameters(model: ArmModel, seed: int, mass: float = 0.01, com: float = 0.005,
-                         inertia: float = 0.10) -> dict:
-    """A parameter document (the layout of :mod:`ft_estimator.identified`) standing for identified
-    parameters: every moving link's URDF mass scaled by 1 + N(0, ``mass``), its centre of mass moved
-    by N(0, ``com``) m per axis, its inertia's diagonal scaled by 1 + N(0, ``inertia``) (seeded).
-
-    This is NOT the output of an identification run: it is a perturbation of the size such a run
-    leaves (the base-sensor mass identification of ch. 4 recovers masses to about 1 % and first
-    moments to millimetres, inertias less well), chosen so that the estimator never has the true
-    parameters."""
-    import xml.etree.ElementTree as ET
-
-    rng = np.random.default_rng(seed)
-    root = ET.fromstring(model.urdf_xml)
-    links = {}
-    moving = {model.model.frames[f].name for f in range(len(model.model.frames))
-              if model.model.frames[f].parentJoint > 0}
-    for link in root.findall("link"):
-        name, inertial = link.get("name"), link.find("inertial")
-        if inertial is None or name not in moving:
-            continue
-        m = float(inertial.find("mass").get("value"))
-        if m < 1e-3:
-            continue
-        origin = inertial.find("origin")
-        c = np.array([float(x) for x in origin.get("xyz", "0 0 0").split()]) if origin is not None else np.zeros(3)
-        I = {k: float(inertial.find("inertia").get(k, 0.0)) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
-        scale = 1.0 + inertia * rng.normal(size=3)
-        links[name] = {"mass": m * (1.0 + mass * rng.normal()),
-                       "com": (c + com * rng.normal(size=3)).tolist(),
-                       "inertia": [I["ixx"] * scale[0], I["ixy"], I["ixz"], I["iyy"] * scale[1], I["iyz"],
-                                   I["izz"] * scale[2]]}
-    return {"links": links}
-
-
-def models(robot: str, seed: int = 7) -> tuple[ArmModel, ArmModel]:
-    """(true model, identified model) of ``robot``: the URDF, and the URDF with
-    :func:`perturbed_parameters` applied."""
-    from ft_estimator.identified import parse_parameters
+def models(robot: str) -> tuple[ArmModel, ArmModel, object]:
+    """(true model, identified model, sensor calibration) of ``robot``: the URDF, and the URDF with the
+    parameters that ``basesense identify inertial`` found on the simulator's excitation run
+    (:mod:`experiments.contact_ident`, the committed ``config/identified/<robot>_contact.yaml``)
+    applied as the contact_estimator node applies its ``parameters_file``, with the file's sensor
+    offset (:class:`ft_estimator.calibration.Calibration`)."""
+    from experiments.contact_ident import parameters_path
+    from ft_estimator.identified import load_parameters
 
     true = ArmModel.from_urdf(urdf_path(robot))
     ident = ArmModel.from_urdf(urdf_path(robot))
-    parse_parameters(perturbed_parameters(true, seed), f"perturbed({robot}, seed {seed})").apply(ident)
-    return true, ident
+    parameters = load_parameters(parameters_path(robot))
+    parameters.apply(ident)
+    return true, ident, parameters.calibration
 
 
 def record(true: ArmModel, motion: Motion, contacts=(), noise=NOISE, seed: int = 0,
@@ -271,12 +257,16 @@ def contact_point(model: ArmModel, q, contact: Contact) -> np.ndarray:
     return ps[body - 1] + Rs[body - 1] @ np.asarray(contact.point, float)
 
 
-def with_contact(residual, wrench):
+def with_contact(residual, wrench, matched=None):
     """The residual of the same sample with the contact wrench (6,) added to the measurement: the
-    residual is linear in the measured wrench (the prediction depends on q only)."""
+    residual is linear in the measured wrench (the prediction depends on q only); ``matched`` the
+    contact wrench through the matched residual's filter H (``ResidualModel(matched=True)``)."""
     from dataclasses import replace
 
-    return replace(residual, wrench=residual.wrench + np.asarray(wrench, float))
+    if residual.matched is None:
+        return replace(residual, wrench=residual.wrench + np.asarray(wrench, float))
+    return replace(residual, wrench=residual.wrench + np.asarray(wrench, float),
+                   matched=residual.matched + np.asarray(matched, float))
 
 
 def random_contact(geometry, motion: Motion, rng: np.random.Generator, force_range=(10.0, 100.0),
@@ -322,13 +312,20 @@ def random_contact(geometry, motion: Motion, rng: np.random.Generator, force_ran
 #: the derivative filter of each arm (the svf's cutoff): 5 Hz on the PUMA's 1e-4 rad encoders; 2 Hz on
 #: the Titan's 1.5e-3 rad ones, whose quantization steps a faster filter turns into acceleration ripple
 CUTOFF = {"puma550": 5.0, "titan2": 2.0}
+#: the matched residual's H (detection, ``ResidualModel(matched=...)``): 10 Hz on the PUMA (a 10 N contact
+#: through H reaches the threshold within 3 periods; at 5 Hz not always), the Titan's 2 Hz
+MATCHED_CUTOFF = {"puma550": 10.0, "titan2": 2.0}
 TARE = 10  # samples at rest at the start of every run
+#: both arms test the lag-matched residual (``ResidualModel(matched=True)``): an unmatched one alarms at
+#: abrupt motion starts (the derivative filter's lag leaves the inertial wrench unpredicted)
+MATCHED = True
 
 
 @dataclass
 class Rig:
     """One arm's contact-sensing set-up on the twin: the true and the identified model, the filter,
-    the band fitted on :func:`calibration_motion` (seeded noise), the collision geometry."""
+    the band fitted on :func:`calibration_motion` (seeded noise), the collision geometry, the
+    identified sensor calibration (offset) the residual applies to the readings."""
 
     robot: str
     true: ArmModel
@@ -336,6 +333,8 @@ class Rig:
     filter: object
     band: object
     geometry: object
+    calibration: object = None
+    matched: object = None  # the matched residual's H (FilterConfig)
 
 
 _RIGS: dict = {}
@@ -349,41 +348,60 @@ def rig(robot: str) -> Rig:
         from contact_sensing.residual import Band
         from ft_estimator.differentiation import FilterConfig
 
-        true, ident = models(robot)
+        true, ident, calibration = models(robot)
         fc = FilterConfig(cutoff=CUTOFF[robot])
-        partial = Rig(robot, true, ident, fc, Band(NOISE, np.zeros(6)), ArmGeometry(ident))
+        partial = Rig(robot, true, ident, fc, Band(NOISE, np.zeros(6)), ArmGeometry(ident), calibration,
+                      FilterConfig(cutoff=MATCHED_CUTOFF[robot]))
         cal = residual_run(partial, calibration_motion(robot), seed=1)[TARE:]
-        partial.band = fit_band(np.array([r.wrench for r in cal]), np.array([r.dynamic for r in cal]), NOISE)
+        partial.band = fit_band(np.array([r.test for r in cal]), np.array([r.dynamic for r in cal]), NOISE)
         _RIGS[robot] = partial
     return _RIGS[robot]
 
 
-def residual_run(r: Rig, motion: Motion, seed: int, contacts=()) -> list:
+def guard(r: Rig) -> int:
+    """``ContactConfig.guard`` of the rig: twice the matched residual's delay 2 zeta / wn in samples (the
+    contact's first samples, which its test sees late, stay out of the baseline); 0 unmatched."""
+    if not MATCHED:
+        return 0
+    wn = 2.0 * np.pi * r.matched.cutoff
+    return int(np.ceil(2.0 * 2.0 * r.matched.damping / wn / ROBOTS[r.robot]["period"]))
+
+
+def residual_run(r: Rig, motion: Motion, seed: int, contacts=(), matched: bool | None = None) -> list:
     """The per-sample residuals (``contact_sensing.residual.Residual``) of ``motion`` recorded with
-    ``contacts`` and seeded noise, as the node computes them."""
+    ``contacts`` and seeded noise, as the node computes them (``matched`` None: :data:`MATCHED`)."""
+    matched = MATCHED if matched is None else matched
     from contact_sensing.residual import ResidualModel
 
     rec = record(r.true, motion, contacts, seed=seed)
-    model = ResidualModel(r.ident, r.band, r.filter, tare=TARE)
+    model = ResidualModel(r.ident, r.band, r.filter, r.calibration, tare=TARE, matched=r.matched if matched else None)
     return [model.update(motion.t[k], rec.q_encoder[k], rec.measured[k]) for k in range(motion.t.size)]
 
 
 def contact_trial(r: Rig, motion: Motion, free: list, contact: Contact, k0: int, config=None,
-                  pre: int = 30, post: int = 24) -> dict:
+                  pre: int | None = None, post: int = 24) -> dict:
     """One contact from sample k0 on, added to the free-motion residuals ``free`` (exact: the residual
     is linear in the measured wrench, :func:`with_contact`), the estimator run from ``pre`` samples
     before to ``post`` after the onset. Returns the detection latency (samples from the onset to the
     first detected sample; None if never, or if it fired before the onset: then ``false_alarm``), the
     last state's isolation and peak force, and the truth (link, point and force at the last sample)."""
     from contact_sensing.estimator import ContactConfig, ContactEstimator
+    from ft_estimator.differentiation import Differentiator
 
-    est = ContactEstimator(None, r.geometry, config or ContactConfig(reaction="none"))
+    config = config or ContactConfig(reaction="none", guard=guard(r))
+    est = ContactEstimator(None, r.geometry, config)
+    pre = config.baseline + config.guard + 5 if pre is None else pre
+    shaper = Differentiator(r.matched, 6)  # the matched residual's H on the contact wrench (zero before the onset)
     latency, false_alarm, state, p = None, False, None, None
     for k in range(max(k0 - pre, TARE), min(k0 + post + 1, motion.t.size)):
         res = free[k]
+        wc = np.zeros(6)
         if k >= k0:
             p = contact_point(r.true, motion.q[k], contact)
-            res = with_contact(res, np.concatenate([contact.force, np.cross(p, contact.force)]))
+            wc = np.concatenate([contact.force, np.cross(p, contact.force)])
+        shaper.update(motion.t[k], wc)
+        if k >= k0:
+            res = with_contact(res, wc, shaper.position)
         state = est.step(motion.q[k], res)
         if state.detected and latency is None:
             if k < k0:
@@ -397,7 +415,8 @@ def contact_trial(r: Rig, motion: Motion, free: list, contact: Contact, k0: int,
 def node_parameters(robot: str) -> dict:
     """contact_estimator parameters of ``robot`` from its :class:`Rig`: the filter and the fitted band."""
     r = rig(robot)
-    return {"robot": robot, "filter.cutoff": float(r.filter.cutoff), "tare_samples": TARE,
+    return {"robot": robot, "filter.cutoff": float(r.filter.cutoff), "residual.matched": MATCHED,
+            "residual.matched_cutoff": float(r.matched.cutoff), "isolation.guard": guard(r), "tare_samples": TARE,
             "sensor.noise_sigma": [float(x) for x in r.band.sensor],
             "model.error": [round(float(x), 4) for x in r.band.model], "model.relative": round(float(r.band.relative), 4)}
 
@@ -418,8 +437,9 @@ def write_config(root: Path) -> list[Path]:
             node[leaf] = value
         doc = {"contact_estimator": {"ros__parameters": nested}}
         header = (f"# contact_estimator for {robot}: the residual band fitted by experiments.contact_twin on its\n"
-                  "# free-motion calibration run (the twin's sensor noise 0.5 N / 0.05 N·m, the twin's encoders and\n"
-                  "# perturbed 'identified' parameters). Written by `python -m experiments.contact_twin --write-config`;\n"
+                  "# free-motion calibration run (the twin's sensor noise 0.5 N / 0.05 N·m, the twin's encoders and the\n"
+                  f"# parameters identified on the simulator, config/identified/{robot}_contact.yaml: set parameters_file\n"
+                  "# to it). Written by `python -m experiments.contact_twin --write-config`;\n"
                   "# on a real arm fit the band again on a free-motion recording with its own identified parameters.\n")
         path = root / "config" / name
         path.write_text(header + yaml.safe_dump(doc, sort_keys=False))
