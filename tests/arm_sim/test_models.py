@@ -41,6 +41,54 @@ def test_servo_valve_dead_band_and_lag():
     assert ServoValve(np.array([5.0]), np.array([0.0])).step(np.array([-20.0]), 0.001)[0] == -15.0
 
 
+def test_valve_pressure_flow_damping_is_the_linearised_valve():
+    """valve.flow_pressure_damping B_v: T dtau/dt = u_db - B_v qdot - tau (arm_sim.hydraulics). At a steady joint
+    speed the torque settles to the stall torque less B_v qdot, through the same lag; off (0) it is the lagged
+    torque source bit for bit, whatever the velocity."""
+    b, v, dt = 400.0, np.array([0.05]), 0.001
+    valve = ServoValve(np.array([10.0]), np.array([0.03]), flow_pressure_damping=np.array([b]))
+    assert valve.damped
+    out = [valve.step(np.array([110.0]), dt, v)[0] for _ in range(30)]
+    assert out[-1] == pytest.approx((100.0 - b * 0.05) * (1 - np.exp(-30 * dt / 0.03)), rel=1e-12)
+    for _ in range(2000):
+        tau = valve.step(np.array([110.0]), dt, v)[0]
+    assert tau == pytest.approx(100.0 - b * 0.05, rel=1e-9)
+    # inside the dead band the moving joint is braked by the valve: -B_v qdot
+    for _ in range(2000):
+        tau = valve.step(np.array([-8.0]), dt, -v)[0]
+    assert tau == pytest.approx(b * 0.05, rel=1e-9)
+    off, ref = ServoValve(np.array([10.0]), np.array([0.03])), ServoValve(np.array([10.0]), np.array([0.03]))
+    assert not off.damped
+    for k in range(50):
+        assert off.step(np.array([50.0 + k]), dt, np.array([3.0]))[0] == ref.step(np.array([50.0 + k]), dt)[0]
+
+
+def test_valve_damping_slows_the_driven_titan_joint():
+    """In the simulator the option acts on the moving joint: 300 N·m above the holding command drive joint 3 of
+    the Titan (config/titan2.yaml's friction: Coulomb 60, viscous 150 N·m·s/rad) at a terminal speed set by
+    the valve's damping, 300 - 60 - (150 + B_v) v ~ 0 less the small Stribeck and gravity terms, where without
+    it the joint still accelerates; B_v on joints 2-3 as experiments.titan_calibration sets it."""
+    from experiments.paths import config_root
+
+    b = 2000.0
+    speed = {}
+    for damping in (0.0, b):
+        cfg, _ = offline_config(str(config_root() / "config" / "titan2.yaml"),
+                                **{"valve.preload": True, "encoder_resolution": [0.0] * 6,
+                                   "valve.flow_pressure_damping": [0.0, damping, damping, 0.0, 0.0, 0.0]})
+        assert cfg.valve.flow_pressure_damping.tolist() == [0.0, damping, damping, 0.0, 0.0, 0.0]
+        sim = ArmSimulator(cfg)
+        s0 = sim.reset(cfg.initial_positions)
+        cmd = cfg.valve.command_for(s0.transmitted) + np.array([0.0, 0.0, 300.0, 0.0, 0.0, 0.0])
+        v = [float(sim.advance(cmd).true_velocity[2]) for _ in range(60)]
+        speed[damping] = (v[-10], v[-1])
+        sim.close()
+    ceiling = (300.0 - 60.0) / (150.0 + b)  # rad/s, the terminal speed without Stribeck and gravity terms
+    assert speed[b][1] == pytest.approx(speed[b][0], rel=0.01), speed  # terminal
+    assert 0.8 * ceiling < speed[b][1] < ceiling, (speed, ceiling)
+    assert speed[0.0][1] > 10 * ceiling, speed
+
+
 def test_preloaded_valve_starts_holding_the_arm():
     """valve.preload: the Titan starts held against gravity by the valve (and the commands of the computation
     delay), so holding the command that produces the gravity torque keeps a frictionless arm at rest; from a

@@ -89,6 +89,9 @@ def robot_params(model: ArmModel) -> list[Param]:
               length=n, unit="N·m"),
         Param("valve.time_constant", [0.0] * n, "servo-valve first-order lag per joint (hydraulic)", 0.0, 10.0,
               length=n, unit="s"),
+        Param("valve.flow_pressure_damping", [0.0] * n, "servo-valve pressure-flow damping B_v = D_m^2/K_c per "
+              "joint (hydraulic; arm_sim.hydraulics): the actuator torque falls by B_v x joint velocity, through "
+              "the valve's lag; 0 = a lagged torque source", 0.0, 1e6, length=n, unit="N·m·s/rad"),
         Param("valve.preload", False, "hydraulic: each run (and ~/reset) starts with the valve holding the arm at "
               "rest against gravity, as under a controller already running; false: from zero torque",
               read_only=True),
@@ -112,7 +115,7 @@ def sim_config(values: dict, model: ArmModel, urdf: str) -> SimConfig:
     valve = None
     if values["actuator"] == "hydraulic":
         valve = ServoValve(np.array(values["valve.dead_band"]), np.array(values["valve.time_constant"]),
-                           bool(values["valve.preload"]))
+                           bool(values["valve.preload"]), np.array(values["valve.flow_pressure_damping"]))
     surface = Surface(np.array(values["surface.point"]), np.array(values["surface.normal"]),
                       values["surface.stiffness"], values["surface.damping"], values["surface.enabled"])
     sensor = SensorModel(noise_sigma=np.array(values["sensor.noise_sigma"]),

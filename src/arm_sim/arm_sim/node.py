@@ -155,6 +155,7 @@ class ArmSimNode(Node):
         if sim.config.valve is not None and config.valve is not None:
             sim.config.valve.dead_band = config.valve.dead_band
             sim.config.valve.time_constant = config.valve.time_constant
+            sim.config.valve.flow_pressure_damping = config.valve.flow_pressure_damping
         if any(k.startswith("payload.") for k in changes):
             sim.set_payload(config.payload_mass)
 

@@ -171,7 +171,10 @@ class ArmSimulator:
         contacts = cfg.contacts
         external = ()
         for k in range(cfg.substeps):
-            actuator = held if valve is None else valve.step(held, dt)
+            if valve is None:
+                actuator = held
+            else:  # the joints' velocity only for a valve with pressure-flow damping (arm_sim.hydraulics)
+                actuator = valve.step(held, dt, world.state()[1] if valve.damped else None)
             if contacts is None:
                 step = world.advance(actuator, friction, contact, filtered or k == last)
             else:  # contacts act from the state at the start of the physics step

@@ -33,6 +33,14 @@ machine), so the grid is small and every point is cached (``--cache``, JSON, one
 Run: ``python -m experiments.titan_calibration`` (``--help``): evaluates the grid (``--jobs`` processes),
 prints every point's residuals and the sensitivity table, and writes config/titan2_calibrated.yaml
 (``--write``) with the chosen point and its residuals in the header.
+
+The valve fit (``--valve``): the same fit with a third parameter, the servovalve's pressure-flow damping
+``B_v`` of joints 2 and 3 (arm_sim ``valve.flow_pressure_damping``, arm_sim.hydraulics:
+T dtau/dt = u_db - B_v qdot - tau, the linearised valve's flow-pressure coefficient), which the first fit left
+at 0 (a lagged torque source). Its grid (:data:`VALVE_GRID`, the points :data:`VALVE_POINTS`) is friction
+scale x B_v at tau 30 ms; the points of the first fit (B_v = 0) are read from its record
+(config/titan2_calibrated.fit.yaml) rather than re-run. It writes config/titan2_calibrated_valve.yaml and
+its record (``--valve --write``); config/titan2_calibrated.yaml stays as it is.
 """
 from __future__ import annotations
 
@@ -55,6 +63,14 @@ GRID = {"friction_scale": (0.15, 0.22, 0.3), "time_constant": (0.015, 0.03, 0.06
 #: the points evaluated: a cross through the grid's centre (each axis at the other's middle value); a point costs
 #: two sweeps, and the 3 x 3 grid did not fit this machine's CPU (the table marks the others "-")
 POINTS = [(f, 0.03) for f in GRID["friction_scale"]] + [(0.22, t) for t in GRID["time_constant"] if t != 0.03]
+#: the valve fit (--valve): friction scale x pressure-flow damping B_v (N·m·s/rad, joints 2-3) at tau 30 ms;
+#: the B_v = 0 points are the first fit's. B_v spans the outer loop's critical damping (~340 N·m·s/rad) up to
+#: ~12 x it; the order puts the points nearest the exploratory viscous-damping points (README) first.
+VALVE_GRID = {"friction_scale": (0.22, 0.35, 0.5), "valve_damping": (0.0, 1500.0, 4000.0)}
+VALVE_POINTS = [(0.5, 0.03, 1500.0), (0.5, 0.03, 4000.0), (0.35, 0.03, 4000.0), (0.22, 0.03, 1500.0),
+                (0.35, 0.03, 1500.0), (0.22, 0.03, 4000.0)]
+VALVE_SIM = "config/titan2_calibrated_valve.yaml"
+VALVE_RECORD = "config/titan2_calibrated_valve.fit.yaml"
 BASE_SIM = "config/titan2.yaml"
 OUT_SIM = "config/titan2_calibrated.yaml"
 FIT_RECORD = "config/titan2_calibrated.fit.yaml"  # every point's measures, residuals and the choice
@@ -62,14 +78,18 @@ COUNT = 0.087  # deg, the thesis' resolver quantum
 ENCODER = math.radians(COUNT)
 
 
-def overrides(friction_scale: float, time_constant: float) -> dict:
-    """arm_sim parameter overrides of config/titan2.yaml for one point of the fit (module docstring)."""
+def overrides(friction_scale: float, time_constant: float, valve_damping: float = 0.0) -> dict:
+    """arm_sim parameter overrides of config/titan2.yaml for one point of the fit (module docstring);
+    ``valve_damping`` B_v (N·m·s/rad, joints 2-3) only when non-zero (the first fit's points unchanged)."""
     f = friction_scale
     joint_23 = [60.0 * f, 150.0, 25.0 * f, 0.005, 10.0 * f, 0.05]
-    return {"friction.joint_2.values": joint_23, "friction.joint_3.values": list(joint_23),
-            "valve.dead_band": [10.0, 25.0 * f, 15.0 * f, 5.6, 4.4, 1.9],
-            "valve.time_constant": [time_constant] * 6, "valve.preload": True,
-            "encoder_resolution": [round(ENCODER, 10)] * 6}
+    ov = {"friction.joint_2.values": joint_23, "friction.joint_3.values": list(joint_23),
+          "valve.dead_band": [10.0, 25.0 * f, 15.0 * f, 5.6, 4.4, 1.9],
+          "valve.time_constant": [time_constant] * 6, "valve.preload": True,
+          "encoder_resolution": [round(ENCODER, 10)] * 6}
+    if valve_damping:
+        ov["valve.flow_pressure_damping"] = [0.0, valve_damping, valve_damping, 0.0, 0.0, 0.0]
+    return ov
 
 
 def time_to_track(t: np.ndarray, error_deg: np.ndarray, count: float = COUNT) -> float:
@@ -98,7 +118,7 @@ def cost(res: dict) -> float:
 
 
 def evaluate_point(friction_scale: float, time_constant: float, budget: int = 12, torque: bool = True,
-                   progress=None) -> dict:
+                   progress=None, valve_damping: float = 0.0) -> dict:
     """One point of the fit: the tuning's PI sweep (and P + base sensor's K_int sweep) on the 1.5 deg triangle,
     then both triangles with those gains; returns the measures (deg, s) and the tuned gains."""
     from experiments.paths import config_root
@@ -106,13 +126,13 @@ def evaluate_point(friction_scale: float, time_constant: float, budget: int = 12
     from experiments.tuning.evaluate import run_candidate
     from experiments.tuning.sweep import make_setup, sweep
 
-    ov = overrides(friction_scale, time_constant)
+    ov = overrides(friction_scale, time_constant, valve_damping)
     exp = EXPERIMENTS["table2_3"]
     base = str(config_root() / BASE_SIM)
     setup = make_setup(exp, sim_params=base, sim_overrides=ov)
     j = setup.joint
-    out = {"friction_scale": friction_scale, "time_constant": time_constant, "kp": setup.outer[j].kp,
-           "kd": setup.outer[j].kd}
+    out = {"friction_scale": friction_scale, "time_constant": time_constant, "valve_damping": valve_damping,
+           "kp": setup.outer[j].kp, "kd": setup.outer[j].kd}
     cands = [("pi", Candidate("pi", gain="ki"))]
     if torque:
         cands.append(("torque", Candidate("torque", "p", gain="k_int")))
@@ -149,21 +169,42 @@ def improvement(pi: float, other: float) -> float:
     return 100.0 * (1.0 - other / pi)
 
 
-def _key(f: float, tau: float) -> str:
-    return f"{f:g}/{tau:g}"
+def _key(f: float, tau: float, b: float = 0.0) -> str:
+    return f"{f:g}/{tau:g}" + (f"/{b:g}" if b else "")
 
 
 def _worker(args):
-    f, tau, budget = args
-    return _key(f, tau), evaluate_point(f, tau, budget)
+    f, tau, b, budget = args
+    return _key(f, tau, b), evaluate_point(f, tau, budget, valve_damping=b)
 
 
-def run_grid(cache: Path, jobs: int = 2, budget: int = 12, progress=print) -> dict:
-    """Every GRID point (cached in ``cache``: a point computed once is read back)."""
+def record_points(record: Path) -> dict:
+    """The points of a committed fit record (FIT_RECORD), without their residuals (recomputed), B_v = 0 where
+    the record predates it; {} if there is none."""
+    import yaml
+
+    if not record.exists():
+        return {}
+    doc = yaml.safe_load(record.read_text())
+    out = {}
+    for key, p in doc["points"].items():
+        p = {k: (float(v) if isinstance(v, str) and v in ("inf", "nan") else v) for k, v in p.items()
+             if k not in ("residuals", "cost")}
+        p.setdefault("valve_damping", 0.0)
+        out[key] = p
+    return out
+
+
+def run_grid(cache: Path, jobs: int = 2, budget: int = 12, progress=print, points=None, known=None) -> dict:
+    """Every point of ``points`` (default POINTS; (f, tau) or (f, tau, B_v)), cached in ``cache`` (a point
+    computed once is read back); ``known``: points already measured (a fit record's), used as they are.
+    Returns the points measured, in order (one not measured, e.g. the run stopped, is left out)."""
     import concurrent.futures
 
-    done = json.loads(cache.read_text()) if cache.exists() else {}
-    todo = [(f, tau, budget) for f, tau in POINTS if _key(f, tau) not in done]
+    points = [tuple(p) + (0.0,) * (3 - len(p)) for p in (POINTS if points is None else points)]
+    done = dict(known or {})
+    done.update(json.loads(cache.read_text()) if cache.exists() else {})
+    todo = [(f, tau, b, budget) for f, tau, b in points if _key(f, tau, b) not in done]
     if todo:
         progress(f"[calibration] {len(todo)} grid points to evaluate ({len(done)} cached in {cache})")
         with concurrent.futures.ProcessPoolExecutor(max_workers=jobs) as pool:
@@ -172,7 +213,7 @@ def run_grid(cache: Path, jobs: int = 2, budget: int = 12, progress=print) -> di
                 cache.parent.mkdir(parents=True, exist_ok=True)
                 cache.write_text(json.dumps(done, indent=1))
                 progress(f"[calibration] {key} done")
-    return {k: done[k] for k in (_key(f, t) for f, t in POINTS)}
+    return {k: done[k] for k in (_key(*p) for p in points) if k in done}
 
 
 def best(points: dict) -> tuple[str, dict]:
@@ -183,12 +224,13 @@ def best(points: dict) -> tuple[str, dict]:
 def residual_table(points: dict) -> str:
     """Every point's PI measures, relative residuals and cost."""
     keys = list(THESIS_PI)
-    lines = [f"{'f':>6}{'tau':>7}{'Ki':>8}" + "".join(f"{k:>16}" for k in keys) + f"{'cost':>9}",
-             f"{'thesis':>21}" + "".join(f"{v:>16.4g}" for v in THESIS_PI.values())]
+    lines = [f"{'f':>6}{'tau':>7}{'B_v':>7}{'Ki':>8}" + "".join(f"{k:>16}" for k in keys) + f"{'cost':>9}",
+             f"{'thesis':>28}" + "".join(f"{v:>16.4g}" for v in THESIS_PI.values())]
     for p in points.values():
         m = pi_measures(p)
         r = residuals(m)
-        lines.append(f"{p['friction_scale']:>6g}{p['time_constant']:>7g}{p['pi_ki'] or math.nan:>8.0f}"
+        lines.append(f"{p['friction_scale']:>6g}{p['time_constant']:>7g}{p.get('valve_damping', 0.0):>7g}"
+                     f"{p['pi_ki'] or math.nan:>8.0f}"
                      + "".join(f"{m[k]:>9.4g} {100 * r[k]:>+5.0f}%" for k in keys) + f"{cost(r):>9.3f}")
     return "\n".join(lines)
 
@@ -216,6 +258,30 @@ def sensitivity_table(points: dict) -> str:
     return "\n".join(lines)
 
 
+def _cell(p: dict | None) -> str:
+    """One sensitivity cell: P + base sensor's RMS improvement over PI on both triangles, its K_int."""
+    if p is None:
+        return "-"
+    try:
+        a = improvement(p["pi_rms_1.5"], p["torque_rms_1.5"])
+        b = improvement(p["pi_rms_0.5"], p["torque_rms_0.5"])
+        return f"{a:+.0f} / {b:+.0f} [{p['torque_k_int']:.3g}]"
+    except (KeyError, TypeError):
+        return "n/a"
+
+
+def valve_sensitivity_table(points: dict, time_constant: float = 0.03) -> str:
+    """The valve fit's sensitivity: P + base-sensor RMS improvement over PI (%, Tables 2.3 / 2.4) against the
+    friction scale and the pressure-flow damping B_v, at one valve time constant."""
+    bs = VALVE_GRID["valve_damping"]
+    lines = [f"P + base sensor RMS improvement over PI, % (Table 2.3 / Table 2.4; thesis 77 / 54), valve tau "
+             f"{time_constant * 1e3:g} ms; K_int of P + base sensor in brackets",
+             f"{'friction scale':>15}" + "".join(f"{'B_v ' + format(b, 'g'):>26}" for b in bs)]
+    for f in VALVE_GRID["friction_scale"]:
+        lines.append(f"{f:>15g}" + "".join(f"{_cell(points.get(_key(f, time_constant, b))):>26}" for b in bs))
+    return "\n".join(lines)
+
+
 def write_config(point: dict, points: dict, out: Path, base: Path, command: str) -> Path:
     """config/titan2_calibrated.yaml: config/titan2.yaml with the chosen point's values, the fit in its header."""
     import yaml
@@ -224,10 +290,13 @@ def write_config(point: dict, points: dict, out: Path, base: Path, command: str)
 
     doc = yaml.safe_load(base.read_text())
     params = doc["arm_sim"]["ros__parameters"]
-    ov = overrides(point["friction_scale"], point["time_constant"])
+    b = point.get("valve_damping", 0.0)
+    ov = overrides(point["friction_scale"], point["time_constant"], b)
     params["encoder_resolution"] = ov["encoder_resolution"]
     params["valve"] = {"dead_band": ov["valve.dead_band"], "time_constant": ov["valve.time_constant"],
                        "preload": True}
+    if b:
+        params["valve"]["flow_pressure_damping"] = ov["valve.flow_pressure_damping"]
     params["friction"]["joint_2"]["values"] = [float(f"{v:.6g}") for v in ov["friction.joint_2.values"]]
     params["friction"]["joint_3"]["values"] = [float(f"{v:.6g}") for v in ov["friction.joint_3.values"]]
     m = pi_measures(point)
@@ -241,6 +310,8 @@ def write_config(point: dict, points: dict, out: Path, base: Path, command: str)
         f"#   dead bands (F(0) joint 3 = {95 * point['friction_scale']:.4g} N·m, dead band "
         f"{15 * point['friction_scale']:.4g} N·m), valve time constant {point['time_constant'] * 1e3:g} ms,",
         "#   valve preloaded (the arm starts held by its controller), encoders 0.087 deg (thesis ch. 2.5.1).",
+    ] + ([f"#   valve pressure-flow damping B_v {b:g} N·m·s/rad on joints 2-3 (valve.flow_pressure_damping, "
+          "arm_sim.hydraulics:", "#   T dtau/dt = u_db - B_v qdot - tau)."] if b else []) + [
         f"# PI tuned inside the fit by experiments.tuning (Kp {point['kp']:.5g}, Ki {point['pi_ki']:.5g}):",
     ]
     for k, v in THESIS_PI.items():
@@ -253,7 +324,7 @@ def write_config(point: dict, points: dict, out: Path, base: Path, command: str)
     return out
 
 
-def write_record(key: str, points: dict, out: Path, command: str) -> Path:
+def write_record(key: str, points: dict, out: Path, command: str, valve: bool = False) -> Path:
     """The fit record (FIT_RECORD): the thesis' PI targets, every point with its measures and residuals, the
     chosen point and the sensitivity table as text."""
     import yaml
@@ -269,7 +340,11 @@ def write_record(key: str, points: dict, out: Path, command: str) -> Path:
                           "residuals": {n: plain(v) for n, v in residuals(pi_measures(p)).items()},
                           "cost": plain(cost(residuals(pi_measures(p))))} for k, p in points.items()},
            "sensitivity_table": sensitivity_table(points)}
-    out.write_text("# Fit record of config/titan2_calibrated.yaml (experiments.titan_calibration; not a params "
+    if valve:
+        doc["grid"] = {k: list(v) for k, v in VALVE_GRID.items()}
+        doc["valve_sensitivity_table"] = valve_sensitivity_table(points)
+    config = VALVE_SIM if valve else OUT_SIM
+    out.write_text(f"# Fit record of {config} (experiments.titan_calibration; not a params "
                    "file).\n" + yaml.safe_dump(doc, sort_keys=False, allow_unicode=True, width=120))
     return out
 
@@ -283,18 +358,26 @@ def main(argv=None) -> int:
                    help="JSON cache of the grid points (default runs/titan_calibration.json)")
     p.add_argument("--jobs", type=int, default=2, help="processes for the grid (default 2)")
     p.add_argument("--budget", type=int, default=12, help="sweep trials per gain (the tuning's default 12)")
-    p.add_argument("--write", action="store_true", help=f"write {OUT_SIM} from the best point")
+    p.add_argument("--write", action="store_true", help=f"write {OUT_SIM} (--valve: {VALVE_SIM}) from the best point")
+    p.add_argument("--valve", action="store_true", help="the valve fit: friction scale x pressure-flow damping B_v "
+                   f"(VALVE_POINTS; the B_v = 0 points read from {FIT_RECORD})")
     a = p.parse_args(argv)
-    points = run_grid(Path(a.cache), a.jobs, a.budget)
+    if a.valve:
+        known = record_points(config_root() / FIT_RECORD)
+        pts = [(f, t, 0.0) for f, t in POINTS if t == 0.03] + VALVE_POINTS
+        points = run_grid(Path(a.cache), a.jobs, a.budget, points=pts, known=known)
+    else:
+        points = run_grid(Path(a.cache), a.jobs, a.budget)
     print("PI against the thesis (relative residuals):")
     print(residual_table(points))
     key, point = best(points)
     print(f"\nbest point: friction scale / tau = {key}, cost {cost(residuals(pi_measures(point))):.4f}")
-    print("\n" + sensitivity_table(points))
+    print("\n" + (valve_sensitivity_table(points) if a.valve else sensitivity_table(points)))
     if a.write:
         command = "python -m experiments.titan_calibration " + " ".join(argv if argv is not None else sys.argv[1:])
-        out = write_config(point, points, config_root() / OUT_SIM, config_root() / BASE_SIM, command)
-        record = write_record(key, points, config_root() / FIT_RECORD, command)
+        sim, rec = (VALVE_SIM, VALVE_RECORD) if a.valve else (OUT_SIM, FIT_RECORD)
+        out = write_config(point, points, config_root() / sim, config_root() / BASE_SIM, command)
+        record = write_record(key, points, config_root() / rec, command, valve=a.valve)
         print(f"\nwrote {out} and {record}")
     return 0
 
