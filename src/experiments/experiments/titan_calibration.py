@@ -64,11 +64,12 @@ GRID = {"friction_scale": (0.15, 0.22, 0.3), "time_constant": (0.015, 0.03, 0.06
 #: two sweeps, and the 3 x 3 grid did not fit this machine's CPU (the table marks the others "-")
 POINTS = [(f, 0.03) for f in GRID["friction_scale"]] + [(0.22, t) for t in GRID["time_constant"] if t != 0.03]
 #: the valve fit (--valve): friction scale x pressure-flow damping B_v (N·m·s/rad, joints 2-3) at tau 30 ms;
-#: the B_v = 0 points are the first fit's. B_v spans the outer loop's critical damping (~340 N·m·s/rad) up to
-#: ~12 x it; the order puts the points nearest the exploratory viscous-damping points (README) first.
-VALVE_GRID = {"friction_scale": (0.22, 0.35, 0.5), "valve_damping": (0.0, 1500.0, 4000.0)}
-VALVE_POINTS = [(0.5, 0.03, 1500.0), (0.5, 0.03, 4000.0), (0.35, 0.03, 4000.0), (0.22, 0.03, 1500.0),
-                (0.35, 0.03, 1500.0), (0.22, 0.03, 4000.0)]
+#: the B_v = 0 points are the first fit's. B_v from ~4x the outer loop's critical damping (~340 N·m·s/rad) to
+#: ~12x. Evaluated (a point costs ~20 min of wall time on this shared machine): f = 0.5 at both B_v first;
+#: both made PI better than the thesis on every value (B_v lets PI's Ki rise 6-11x), so the next two
+#: points went up in friction at the B_v of the lower cost (the table marks the others "-").
+VALVE_GRID = {"friction_scale": (0.22, 0.5, 0.8, 1.0), "valve_damping": (0.0, 1500.0, 4000.0)}
+VALVE_POINTS = [(0.5, 0.03, 1500.0), (0.5, 0.03, 4000.0), (0.8, 0.03, 1500.0), (1.0, 0.03, 1500.0)]
 VALVE_SIM = "config/titan2_calibrated_valve.yaml"
 VALVE_RECORD = "config/titan2_calibrated_valve.fit.yaml"
 BASE_SIM = "config/titan2.yaml"
