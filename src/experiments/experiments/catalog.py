@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from experiments.tuning import EXPERIMENTS as TUNING
-from experiments.tuning.comparisons import CALIBRATED_SIM
+from experiments.tuning.comparisons import VALVE_CALIBRATED_SIM as CALIBRATED_SIM
 
 from . import metrics, plots
 from .force_catalog import FORCE_EXPERIMENTS
@@ -249,7 +249,7 @@ def accepted_payload(path: Path) -> dict:
 DEG = np.pi / 180.0
 PUMA_GAINS = "config/controllers/puma550_table2_1.yaml"
 TITAN_GAINS = "config/controllers/titan2_table2_3.yaml"
-TITAN_CALIBRATED_GAINS = "config/controllers/titan2_calibrated_table2_3.yaml"
+TITAN_CALIBRATED_GAINS = "config/controllers/titan2_calibrated_valve_table2_3.yaml"
 PUMA_LAWS = {"pd": {"controller.joint_1": "pd"}, "pid": {"controller.joint_1": "pid"},
              "torque": {"controller.joint_1": "torque", "outer_loop.joint_1": "pd"}}
 # torque_pd (not in the thesis): the same base-sensor torque loop with the shared PD outer loop, its
@@ -278,7 +278,8 @@ def _triangle(joint: str, amplitude_deg: float, speed_deg_s: float = 0.0, freque
 def _titan_triangle(amplitude_deg: float, table: str, pi: tuple, torque: tuple,
                     calibrated: bool = False) -> TrackingExperiment:
     """Thesis Table 2.3 or 2.4 on the stand-in (config/titan2.yaml) or, ``calibrated``, on the calibrated
-    stand-in (config/titan2_calibrated.yaml, experiments.titan_calibration) with its own tuned gains."""
+    stand-in (config/titan2_calibrated_valve.yaml, experiments.titan_calibration --valve) with its own tuned
+    gains."""
     where = (" -- on the calibrated stand-in (PI fitted to the thesis' PI rows; the base-sensor rows predicted)"
              if calibrated else "")
     return TrackingExperiment(

@@ -147,7 +147,15 @@ CALIBRATED_SIM = "config/titan2_calibrated.yaml"
 EXPERIMENTS["table2_3_calibrated"] = replace(
     EXPERIMENTS["table2_3"], name="table2_3_calibrated", sim_file=CALIBRATED_SIM,
     description=EXPERIMENTS["table2_3"].description + " -- on the calibrated stand-in (" + CALIBRATED_SIM + ")",
-    out_name="titan2_calibrated_table2_3",
+    out_name="titan2_calibrated_table2_3")  # kept with its gains file: the first fit (no experiment runs it now)
+# The valve-calibrated stand-in (config/titan2_calibrated_valve.yaml, titan_calibration --valve: the first fit's
+# parameters plus the servovalve's pressure-flow damping), the one the titan-calibrated-* experiments run on
+VALVE_CALIBRATED_SIM = "config/titan2_calibrated_valve.yaml"
+EXPERIMENTS["table2_3_calibrated_valve"] = replace(
+    EXPERIMENTS["table2_3"], name="table2_3_calibrated_valve", sim_file=VALVE_CALIBRATED_SIM,
+    description=EXPERIMENTS["table2_3"].description + " -- on the valve-calibrated stand-in (" +
+    VALVE_CALIBRATED_SIM + ")",
+    out_name="titan2_calibrated_valve_table2_3",
     used_by=("titan-calibrated-triangle-1.5", "titan-calibrated-triangle-0.5"))
 
 
