@@ -147,7 +147,8 @@ CALIBRATED_SIM = "config/titan2_calibrated.yaml"
 EXPERIMENTS["table2_3_calibrated"] = replace(
     EXPERIMENTS["table2_3"], name="table2_3_calibrated", sim_file=CALIBRATED_SIM,
     description=EXPERIMENTS["table2_3"].description + " -- on the calibrated stand-in (" + CALIBRATED_SIM + ")",
-    out_name="titan2_calibrated_table2_3")  # kept with its gains file: the first fit (no experiment runs it now)
+    out_name="titan2_calibrated_table2_3", used_by=())  # the first fit, kept with its gains file (no experiment
+# runs it since the valve fit)
 # The valve-calibrated stand-in (config/titan2_calibrated_valve.yaml, titan_calibration --valve: the first fit's
 # parameters plus the servovalve's pressure-flow damping), the one the titan-calibrated-* experiments run on
 VALVE_CALIBRATED_SIM = "config/titan2_calibrated_valve.yaml"
