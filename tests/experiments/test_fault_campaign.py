@@ -185,8 +185,9 @@ def test_an_implausible_spike_is_flagged_at_its_own_sample_and_not_used(puma):
 @pytest.mark.parametrize("name", ["puma-torque", "titan-torque_pd", "force-contact"])
 def test_a_frozen_reading_is_rejected_by_the_frozen_check_and_degrades_the_loop(name):
     """A stuck reading (every axis holds the sample before the onset) is plausible for the range, rate, model
-    and torque checks; the frozen check rejects it once N samples in a row are identical: the onset sample
-    is the second, so the N-th is N - 2 periods after the onset, and the supervisor degrades on the
+    and torque checks; the frozen check rejects it once N samples in a row are identical (the onset sample
+    is the second, so the N-th is N - 2 periods after the onset) and the encoders have moved since the run
+    began, and the supervisor degrades on the
     estimate_periods-th invalid one (2 by default). Unsupervised (no plausibility) nothing flags it at the
     edge."""
     from experiments import fault_campaign as fc
@@ -197,8 +198,10 @@ def test_a_frozen_reading_is_rejected_by_the_frozen_check_and_degrades_the_loop(
         n = Plausibility(rig.model).frozen_samples
         sc = fc.scenario(fc.fault_spec("stuck", rig, 0.5, 0.6, None))
         tr, m, verdict = fc.run_scenario(rig, sc, 1.5)
-        assert m.detection_periods == n - 2 and m.safe_periods == n - 1
-        assert verdict["implausible_wrenches"] == int(round(0.6 / rig.period)) - (n - 2)  # every frozen one after
+        # N identical, then the first sample the encoders have changed on (Plausibility.check_frozen: a run
+        # at exact rest is a noise-free sensor's too); each rig's arm moves a count within 10 periods
+        assert n - 2 <= m.detection_periods <= n - 2 + 10 and m.safe_periods == m.detection_periods + 1
+        assert verdict["implausible_wrenches"] == int(round(0.6 / rig.period)) - m.detection_periods  # every one after
         assert m.final_state in ("degraded", "stopped") and not verdict["unsafe"]
         if name != "force-contact":
             assert verdict["first_implausible"].startswith("frozen check")

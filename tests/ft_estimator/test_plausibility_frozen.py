@@ -25,6 +25,12 @@ def _rest(model):
     return q, model.base_wrench(q, z, z)
 
 
+def _moving(q, k):
+    """The joint positions of sample k of a slow motion (an encoder count of 1e-4 rad per sample on
+    joint 1): a run of identical readings over it is a frozen sensor, not an arm at rest."""
+    return q + np.array([1e-4 * k, 0.0, 0.0, 0.0, 0.0])
+
+
 def _sensor(rng, truth, resolution, sigma, n):
     """n readings of a quantised sensor: the true wrench plus Gaussian noise, rounded to counts."""
     raw = truth + rng.standard_normal((n, 6)) * sigma
@@ -93,14 +99,32 @@ def test_a_live_sensor_at_rest_is_never_frozen_and_a_stuck_one_is_caught_n_minus
     # the reading freezes at the last live value: sample k repeats it for the (k - k0 + 2)-th time
     k0 = len(live)
     held = live[-1]
-    verdicts = [check.update((k0 + i) * DT, q, held) for i in range(6)]
+    verdicts = [check.update((k0 + i) * DT, _moving(q, i), held) for i in range(6)]
     n = check.frozen_samples
     assert [v.ok for v in verdicts] == [True] * (n - 2) + [False] * (6 - n + 2)
     failed = verdicts[n - 2].failed
     assert (failed.check, failed.axis, failed.value, failed.limit) == ("frozen", "all axes", n, n - 1)
     assert "frozen check" in failed.message and "samples" in failed.message
     # the first reading that moves again is plausible (its rate measured from the last plausible one)
-    assert check.update((k0 + 6) * DT, q, held + r).ok
+    assert check.update((k0 + 6) * DT, _moving(q, 6), held + r).ok
+
+
+def test_at_rest_a_run_of_identical_readings_waits_for_the_first_motion(puma):
+    """A noise-free (simulated) sensor under an arm at exact rest reads bit-identical: not frozen while
+    the encoders stand still; the first sample they change on rejects a run already N long."""
+    q, w = _rest(puma)
+    check = Plausibility(puma)
+    assert all(check.update(k * DT, q, w).ok for k in range(500)), "an arm at exact rest, noise-free"
+    at_rest = check.check(500 * DT, q, w).verdicts[-1]
+    assert at_rest.check == "frozen" and at_rest.value == 501 and at_rest.ok
+    moved = check.update(500 * DT, _moving(q, 1), w)
+    assert not moved.ok and moved.failed.check == "frozen" and moved.failed.value == 501
+    assert check.update(501 * DT, _moving(q, 2), w + check.resolution).ok, "it reads again"
+    # a run that begins while moving counts from its first sample, whatever the joints do after
+    fresh = Plausibility(puma)
+    x = w + fresh.resolution
+    assert fresh.update(0.0, _moving(q, 1), w).ok and fresh.update(DT, _moving(q, 2), x).ok
+    assert [fresh.update((2 + i) * DT, q, x).ok for i in range(4)] == [True, True, False, False]
 
 
 def test_a_sensor_quieter_than_declared_needs_its_noise_declared(puma):
@@ -109,30 +133,31 @@ def test_a_sensor_quieter_than_declared_needs_its_noise_declared(puma):
     r = base.resolution
     rng = np.random.default_rng(8)
     quiet = _sensor(rng, w, r, 0.3 * r, 3_000)  # 0.3 counts of noise: all six repeat on a third of the samples
-    # at the default N (4) such a sensor at rest raises false alarms ...
-    rejected = sum(not base.update(k * DT, q, x).ok for k, x in enumerate(quiet))
+    # at the default N (4) such a sensor raises false alarms once the arm moves ...
+    rejected = sum(not base.update(k * DT, _moving(q, k), x).ok for k, x in enumerate(quiet))
     assert rejected > 0
     # ... declared, the derived N is large enough for the stated probability: none
     noise = tuple(0.3 * r)
     declared = Plausibility(puma, PlausibilityConfig(noise=noise))
     assert declared.frozen_samples == frozen_samples(r, 0.3 * r)
     assert declared.frozen_samples > 4
-    assert all(declared.update(k * DT, q, x).ok for k, x in enumerate(quiet))
+    assert all(declared.update(k * DT, _moving(q, k), x).ok for k, x in enumerate(quiet))
 
 
 def test_observe_counts_every_sample_plausible_or_not_and_reset_forgets(puma):
     q, w = _rest(puma)
     check = Plausibility(puma, PlausibilityConfig(frozen_samples=3))
-    assert check.update(0.0, q, w).ok and check.update(DT, q, w).ok  # 2 identical: below 3
+    assert check.update(0.0, _moving(q, 0), w).ok and check.update(DT, _moving(q, 1), w).ok  # 2 identical: below 3
     bad = w + np.array([0, 0, -1e7, 0, 0, 0])  # out of range, repeated: rejected by range, counted as frozen
-    check.update(2 * DT, q, bad)
-    check.update(3 * DT, q, bad)
-    failed = [v.check for v in check.check(4 * DT, q, bad).verdicts if not v.ok]
+    check.update(2 * DT, _moving(q, 2), bad)
+    check.update(3 * DT, _moving(q, 3), bad)
+    failed = [v.check for v in check.check(4 * DT, _moving(q, 4), bad).verdicts if not v.ok]
     assert failed[0] == "range" and failed[-1] == "frozen"
     check.observe(np.full(6, np.nan))  # not a reading: neither breaks nor extends the run
-    assert not check.check(4 * DT, q, bad).ok
+    assert not check.check(4 * DT, _moving(q, 4), bad).ok
     check.reset()  # a clock jump: the count starts again
-    assert check.update(0.0, q, w).ok and check.update(DT, q, w).ok and not check.update(2 * DT, q, w).ok
+    assert check.update(0.0, _moving(q, 0), w).ok and check.update(DT, _moving(q, 1), w).ok
+    assert not check.update(2 * DT, _moving(q, 2), w).ok
 
 
 def test_frozen_configuration_switches_and_validation(puma):

@@ -37,10 +37,7 @@ def test_implausible_wrench_gives_nan_efforts_and_error_diagnostics_until_the_wi
     w = model.base_wrench(q, np.zeros(5), np.zeros(5))
     g = model.gravity_torque(q)
     est = NodeProcess("ft_estimator", "ft_estimator",
-                      # the readings are noise-free and repeat exactly: a frozen sensor to the frozen check
-                      # (tests/ft_estimator/test_plausibility_frozen.py), off here
-                      ["--ros-args", "-p", "mode:=tare", "-p", f"plausibility.window:={WINDOW}",
-                       "-p", "plausibility.frozen_check:=false"],
+                      ["--ros-args", "-p", "mode:=tare", "-p", f"plausibility.window:={WINDOW}"],
                       domain, tmp_path / "ft_estimator.log")
     probe = Probe(domain)
     got, diag = [], []

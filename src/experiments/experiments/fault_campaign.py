@@ -264,7 +264,7 @@ class CheckedEstimator:
         result = self.plausibility.check(t, q, calibrated, None if last is None else last.velocity,
                                          last.acceleration if last is not None and est.config.mode == "dynamic"
                                          else None)
-        self.plausibility.observe(calibrated)  # the frozen check counts every sample, as Plausibility.update
+        self.plausibility.observe(calibrated, q)  # the frozen check counts every sample, as Plausibility.update
         if not result.ok:
             self.invalid += 1
             self.invalid_t.append(float(t))

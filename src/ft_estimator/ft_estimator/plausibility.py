@@ -65,6 +65,11 @@ A sample is plausible when every verdict is. The five checks, in the order they 
   a count (p_k -> 1) gets a larger N (e.g. 7 at sigma = r/2, 19 at r/3.3; :func:`frozen_samples`
   is 0, no check, for a noise-free one: switch ``frozen`` off for such a sensor).
   The check compares each sample with the one before it, plausible or not (:meth:`Plausibility.observe`).
+  A run of identical readings counts as frozen only once the joint positions given with them have
+  changed since the run began: a noise-free (simulated) sensor under an arm at exact rest reads
+  bit-identical and is not told from a frozen one, and a frozen reading is harmless until the arm
+  moves; from the first sample the encoders change on, a run already N long is rejected at once.
+  (Without positions, ``q`` None, every run counts.)
 
 Default payload allowance: the arm's moving mass (an arm carries at most about its own moving
 mass; the Titan II's 21.4 kg test payload is a third of its 65 kg). A declared ``payload_mass``
@@ -82,7 +87,7 @@ Usage (the ft_estimator node and force_control's contact estimate call the same 
 
     check = Plausibility(model, PlausibilityConfig())
     result = check.check(t, q, wrench)     # result.ok, result.failed (the first failing Verdict)
-    check.observe(wrench)                  # the frozen check's count: every sample
+    check.observe(wrench, q)               # the frozen check's count: every sample
     if result.ok: check.accept(t, wrench)  # the rate check's reference: only plausible samples
 
 :meth:`Plausibility.check` does not change the checker; :meth:`Plausibility.observe` counts the
@@ -252,6 +257,7 @@ class Plausibility:
         self._ref: tuple[float, np.ndarray] | None = None
         self._last: np.ndarray | None = None  # the last sample observed (frozen check)
         self._same = 0  # how many samples in a row, up to _last, equalled the one before them
+        self._q_start: np.ndarray | None = None  # the joint positions at the first sample of that run
         self.configure(config or PlausibilityConfig())
 
     def configure(self, config: PlausibilityConfig) -> None:
@@ -292,6 +298,7 @@ class Plausibility:
         self._ref = None
         self._last = None
         self._same = 0
+        self._q_start = None
 
     # ------------------------------------------------------------------ the checks
     def envelope(self, q, velocity=None) -> tuple[np.ndarray, np.ndarray]:
@@ -336,12 +343,18 @@ class Plausibility:
             wrench, velocity if moving else None, acceleration if moving else None)
         return _worst("torque", self.model.joint_names, tau, self.effort * (1.0 + self.config.effort_margin), "N·m")
 
-    def check_frozen(self, wrench) -> Verdict | None:
+    def check_frozen(self, wrench, q=None) -> Verdict | None:
         """The number of samples in a row, this one included, bit-identical on all six axes against
-        ``frozen_samples`` - 1; None when the check is off or there is no sample before."""
+        ``frozen_samples`` - 1 (no limit while the joint positions ``q`` are those of the run's first
+        sample: the arm at rest); None when the check is off or there is no sample before."""
         if not self.frozen_samples or self._last is None:
             return None
-        run = self._same + 2 if np.array_equal(wrench, self._last) else 1
+        same = np.array_equal(wrench, self._last)
+        run = self._same + 2 if same else 1
+        at_rest = (same and q is not None and self._q_start is not None
+                   and np.array_equal(np.asarray(q, dtype=float), self._q_start))
+        if at_rest:
+            return Verdict("frozen", "all axes (arm at rest)", float(run), math.inf, "samples")
         return Verdict("frozen", "all axes", float(run), float(self.frozen_samples - 1), "samples")
 
     def check(self, t: float, q, wrench, velocity=None, acceleration=None,
@@ -367,19 +380,21 @@ class Plausibility:
             verdicts.append(self.check_model(wrench, c, half))
         if cfg.torque:
             verdicts.append(self.check_torque(q, wrench, velocity, acceleration, terms))
-        frozen = self.check_frozen(wrench)
+        frozen = self.check_frozen(wrench, q)
         if frozen is not None:
             verdicts.append(frozen)
         return Result(tuple(verdicts))
 
-    def observe(self, wrench) -> None:
-        """Count (calibrated) ``wrench`` for the frozen check: call it for every sample checked, plausible
-        or not (a frozen reading stays frozen while it is rejected)."""
+    def observe(self, wrench, q=None) -> None:
+        """Count (calibrated) ``wrench``, taken at joint positions ``q``, for the frozen check: call it for
+        every sample checked, plausible or not (a frozen reading stays frozen while it is rejected)."""
         wrench = np.asarray(wrench, dtype=float)
         if not np.all(np.isfinite(wrench)):
             return  # never checked as a reading (the finite check): neither breaks nor extends a run
         same = self._last is not None and np.array_equal(wrench, self._last)
         self._same = self._same + 1 if same else 0
+        if not same:
+            self._q_start = None if q is None else np.array(q, dtype=float)
         self._last = wrench.copy()
 
     def accept(self, t: float, wrench) -> None:
@@ -391,7 +406,7 @@ class Plausibility:
         """:meth:`check`, :meth:`observe`, then :meth:`accept` if the sample is plausible."""
         result = self.check(t, q, wrench, velocity, acceleration, terms)
         if self.config.enabled:
-            self.observe(wrench)
+            self.observe(wrench, q)
         if result.ok:
             self.accept(t, wrench)
         return result
