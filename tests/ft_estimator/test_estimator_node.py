@@ -141,7 +141,9 @@ def test_malformed_input_is_dropped_with_a_reason_and_mode_changes_live(tmp_path
                "sensor.offset:=[0.0, 0.0, 0.0, 0.0, 0.0, 5.0]",
                "friction.joint_4.model:=lorentzian", f"friction.joint_4.values:={LORENTZ}",
                "friction.joint_5.model:=lorentzian", f"friction.joint_5.values:={LORENTZ}")
-    est = _estimator(tmp_path, domain, "mode:=static", "remove_gravity:=true")
+    # the arm at exact rest with arm_sim's noise-free sensor reads bit-identical wrenches: a frozen sensor
+    # to the plausibility's frozen check (tests/ft_estimator/test_plausibility_frozen.py), off here
+    est = _estimator(tmp_path, domain, "mode:=static", "remove_gravity:=true", "plausibility.frozen_check:=false")
     probe = Probe(domain)
     got, diag = [], []
     try:
