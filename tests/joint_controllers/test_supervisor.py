@@ -27,8 +27,8 @@ def step(a, k, est=EST_OK, q=0.0, qd=0.0, tau=0.0, age=0.0):
 def test_estimate_fault_after_estimate_periods_consecutive_samples_then_latched():
     a = arm(estimate_periods=2)
     step(a, 0)
-    _, s = step(a, 1, EST_INVALID)
-    assert s.state == RUNNING  # one bad sample: integral held, no fault yet
+    _, s = step(a, 1, EST_MISSING)
+    assert s.state == RUNNING  # one missing sample: integral held, no fault yet
     _, s = step(a, 2, EST_MISSING)
     assert s.state == DEGRADED and s.trigger == "estimate" and s.level == 2
     assert "estimate missing for 2 periods (since t = 0.010 s)" in s.reason and s.since == pytest.approx(0.02)
@@ -39,8 +39,48 @@ def test_estimate_fault_after_estimate_periods_consecutive_samples_then_latched(
     assert ok and a.supervisor.state == RUNNING and "re-armed by ~/rearm" in a.supervisor.status.reason
 
 
+def test_one_invalid_estimate_is_the_estimate_fault_by_default():
+    """An invalid estimate (an implausible wrench) is the fault on its first sample (invalid_periods 1): the
+    +50 N·m offset step is rejected on its first sample and accepted from the next on (the rate check compares
+    with the last plausible sample), so waiting for a second one let the loop act on the offset."""
+    a = arm(estimate_periods=2)
+    step(a, 0)
+    _, s = step(a, 1, EST_INVALID)
+    assert s.state == DEGRADED and "estimate invalid for 1 period (since t = 0.010 s)" in s.reason
+    a = arm(estimate_periods=2, invalid_periods=2)
+    step(a, 0)
+    _, s = step(a, 1, EST_INVALID)
+    assert s.state == RUNNING
+    _, s = step(a, 2, EST_INVALID)
+    assert s.state == DEGRADED and "estimate invalid for 2 periods" in s.reason
+
+
+def test_the_transferred_integral_is_its_slow_part():
+    """transfer_filter: a steady integral is transferred whole (the command continuous); what a fault drove into
+    it within the last samples before the switch only by its low-pass share."""
+    a = arm(transfer_time=0.05, estimate_periods=1, transfer_filter=0.05)
+    a.controller.joints[0].state.integral = 7.0  # e.g. friction compensation, steady for 4 s
+    for k in range(400):
+        outs, _ = step(a, k, qd=0.1, tau=10.0)  # tau_des = 100·0.1 = tau_est: the integral stays
+    before = outs[0].command
+    assert outs[0].integral == pytest.approx(7.0)
+    outs, s = step(a, 400, EST_INVALID, qd=0.1)
+    assert s.state == DEGRADED and outs[0].command == pytest.approx(before)  # no bump: 10 + 7
+    b = arm(transfer_time=0.05, estimate_periods=1, transfer_filter=0.05)
+    for k in range(200):  # the integral steady at 0
+        outs, _ = step(b, k, qd=0.1, tau=10.0)
+    for k in range(200, 203):  # a fault drives it by T·20·(10 - (-40)) = 10 N·m per sample
+        outs, _ = step(b, k, qd=0.1, tau=-40.0)
+    assert outs[0].integral == pytest.approx(30.0)
+    outs, _ = step(b, 203, EST_INVALID, qd=0.1)
+    alpha, slow = 1 - math.exp(-T / 0.05), 0.0
+    for x in (10.0, 20.0, 30.0):  # the low-pass of the integral's samples
+        slow += alpha * (x - slow)
+    assert outs[0].command == pytest.approx(10.0 + slow) and slow < 12.0  # not the 30 N·m the fault made
+
+
 def test_degrade_drops_the_torque_loop_without_a_bump_and_ramps_the_integral_to_zero():
-    a = arm(transfer_time=0.05, estimate_periods=1)
+    a = arm(transfer_time=0.05, estimate_periods=1, transfer_filter=0.0)
     for k in range(10):  # tau_des = 100·0.1 = 10, tau_est 0: the integral grows by 20·T·10 = 2 per sample
         outs, _ = step(a, k, qd=0.1)
     i0 = outs[0].integral

@@ -87,6 +87,9 @@ def supervisor_params() -> list[Param]:
               "works either way)"),
         Param("supervisor.estimate_periods", d.estimate_periods, "consecutive samples whose torque estimate is "
               "missing or invalid (every effort NaN) before the estimate fault", 1, 1000),
+        Param("supervisor.invalid_periods", d.invalid_periods, "of those, invalid ones (ft_estimator's mark of an "
+              "implausible wrench: a reading the arm cannot produce, never a transport hiccup) that make the "
+              "estimate fault", 1, 1000),
         Param("supervisor.max_sample_age", d.max_sample_age, "a sample older than this (the newest sample's stamp "
               "minus its own: realtime mode) is never commanded and stops the loop; 0 = off", 0.0, 3600.0,
               unit="s"),
@@ -109,6 +112,10 @@ def supervisor_params() -> list[Param]:
               "an arm whose brakes take over)", choices=sv.STOP_MODES),
         Param("supervisor.transfer_time", d.transfer_time, "the torque integral (and a zero stop's effort) ramps "
               "linearly to zero over this, so switching the loop off makes no bump", 0.0, 60.0, unit="s"),
+        Param("supervisor.transfer_filter", d.transfer_filter, "time constant of the low-pass of the torque "
+              "integral whose value is transferred (ramped) at the switch: the integral's slow part (friction, "
+              "model error) without what a fault drove into it just before it was caught; 0 = the integral as "
+              "it is", 0.0, 60.0, unit="s"),
         Param("supervisor.zero_after", d.zero_after, "stop_mode zero: time held before the effort ramps to zero",
               0.0, 3600.0, unit="s"),
         Param("supervisor.rearm_window", d.rearm_window, "a degraded loop re-arms itself after this long with "
@@ -124,6 +131,7 @@ def supervisor_config(values: dict, period: float | None = None) -> sv.Superviso
         enabled=bool(values["supervisor.enabled"]),
         period=float(values["control_period"] if period is None else period),
         estimate_periods=int(values["supervisor.estimate_periods"]),
+        invalid_periods=int(values["supervisor.invalid_periods"]),
         max_sample_age=float(values["supervisor.max_sample_age"]),
         saturation_time=float(values["supervisor.saturation_time"]),
         saturation_fraction=float(values["supervisor.saturation_fraction"]),
@@ -132,7 +140,8 @@ def supervisor_config(values: dict, period: float | None = None) -> sv.Superviso
         on_estimate=values["supervisor.on_estimate"], on_saturation=values["supervisor.on_saturation"],
         on_stale_sample=values["supervisor.on_stale_sample"], on_tracking=values["supervisor.on_tracking"],
         on_joint_limit=values["supervisor.on_joint_limit"], stop_mode=values["supervisor.stop_mode"],
-        transfer_time=float(values["supervisor.transfer_time"]), zero_after=float(values["supervisor.zero_after"]),
+        transfer_time=float(values["supervisor.transfer_time"]),
+        transfer_filter=float(values["supervisor.transfer_filter"]), zero_after=float(values["supervisor.zero_after"]),
         rearm_window=float(values["supervisor.rearm_window"]))
 
 

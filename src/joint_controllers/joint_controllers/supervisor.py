@@ -31,8 +31,12 @@ trigger            condition                                                    
                    node's ``estimate_timeout``; a dropped or re-stamped wrench) or
                    invalid (every effort NaN: ft_estimator's mark of an implausible
                    wrench; any non-finite value) for ``estimate_periods`` consecutive
-                   samples. Reason: ``"estimate missing for 2 periods (since t = ..)"``
-                   / ``"estimate invalid for ..."``.
+                   samples, or invalid on ``invalid_periods`` (1) of them: an
+                   implausible reading is the sensor's, never a transport hiccup, and
+                   the reading after it can pass the rate check with the fault in it
+                   (a +50 N·m offset step: only its first sample is rejected).
+                   Reason: ``"estimate missing for 2 periods (since t = ..)"``
+                   / ``"estimate invalid for 1 period ..."``.
 ``stale_sample``   the sample answered is older than ``max_sample_age`` s (realtime:      stop
                    newer samples have arrived while it waited). Reason:
                    ``"sample answered 0.213 s old > max_sample_age 0.1 s"``.
@@ -66,8 +70,14 @@ What each state sends (:class:`SupervisedArm`):
 * ``degraded``: the torque loops off -- the torque laws run without τ_est and without integration
   (``torque`` is then exactly its outer loop, eq 2.15 / 2.21, on the same gains; ``torque_tracking``
   its feed-forward F_a(τ_des) − D·θ̇), their integrator reset, and, so the switch makes no bump, the
-  integral term the loop had is added on a linear ramp to zero over ``transfer_time`` s. The other
-  laws (pd, pid, ...) are unchanged.
+  integral term the loop had is added on a linear ramp to zero over ``transfer_time`` s. What is
+  ramped is the integral's slow part, its low-pass of time constant ``transfer_filter`` (0.25 s) over
+  the running samples: a steady integral (friction, model error) is transferred whole and the
+  command is continuous; what a fault drove into it in the last periods before it was caught is
+  not carried on. Measured on the PUMA torque loop (fault campaign, canonical faults): ramping the
+  integral as it was carried the faulty loop's last torque (up to +80 N·m after a noise burst or a
+  stray publisher's window) for the 0.1 s ramp and overshot by 0.6-0.7 deg; its slow part, 0.14 deg
+  (dropping it at once, a bump, 0.20 deg). The other laws (pd, pid, ...) are unchanged.
 * ``stopped``: every joint held at its position when the stop began (θ_d frozen, θ̇_d = 0) on its
   fallback law (``torque`` -> its outer loop, ``torque_tracking`` -> pd on the joint's kp/kd, the
   others their own law, the integral of pid/pi carried over), the torque integral still on its
@@ -104,6 +114,7 @@ class SupervisorConfig:
     enabled: bool = True
     period: float = 0.008  # s, the control period
     estimate_periods: int = 2  # consecutive samples without a usable estimate -> estimate fault
+    invalid_periods: int = 1  # of them invalid (an implausible reading, never a transport hiccup) -> estimate fault
     max_sample_age: float = 0.1  # s; 0 = off
     saturation_time: float = 0.4  # s, the window of the limit-cycle detector
     saturation_fraction: float = 1.0 / 3.0  # of its samples at the effort limit -> saturation fault
@@ -116,6 +127,7 @@ class SupervisorConfig:
     on_joint_limit: str = "stop"
     stop_mode: str = "hold"
     transfer_time: float = 0.1  # s, ramp of the torque integral (and of a zero stop) to zero
+    transfer_filter: float = 0.25  # s, time constant of the low-pass of the torque integral that is transferred
     zero_after: float = 0.5  # s, stop_mode zero: held this long before the effort ramps to zero
     rearm_window: float = 0.0  # s of plausible inputs that re-arm a degraded loop; 0 = ~/rearm only
 
@@ -127,11 +139,13 @@ class SupervisorConfig:
             raise ValueError(f"supervisor.stop_mode = '{self.stop_mode}' is not one of {list(STOP_MODES)}")
         if not (math.isfinite(self.period) and self.period > 0):
             raise ValueError(f"supervisor period = {self.period} s must be > 0")
-        if int(self.estimate_periods) < 1:
-            raise ValueError(f"supervisor.estimate_periods = {self.estimate_periods} must be >= 1")
+        for key in ("estimate_periods", "invalid_periods"):
+            if int(getattr(self, key)) < 1:
+                raise ValueError(f"supervisor.{key} = {getattr(self, key)} must be >= 1")
         if not 0.0 < self.saturation_fraction <= 1.0:
             raise ValueError(f"supervisor.saturation_fraction = {self.saturation_fraction} must be in (0, 1]")
-        for key in ("max_sample_age", "saturation_time", "transfer_time", "zero_after", "rearm_window"):
+        for key in ("max_sample_age", "saturation_time", "transfer_time", "transfer_filter", "zero_after",
+                    "rearm_window"):
             v = getattr(self, key)
             if math.isnan(v) or v < 0:
                 raise ValueError(f"supervisor.{key} = {v} s must be >= 0")
@@ -191,6 +205,7 @@ class Supervisor:
         self.status = SupervisorStatus(since=t)
         self.changed = True  # the status changed since the node last published it
         self._bad = 0  # consecutive samples without a usable estimate
+        self._invalid = 0  # of them invalid
         self._bad_since: float | None = None
         self._sat: np.ndarray | None = None  # (window, joints) bool ring of the last samples' saturation
         self._sat_i = 0
@@ -249,16 +264,17 @@ class Supervisor:
         to answer it with."""
         c, t = self.config, check.t
         if self.state != RUNNING:
-            self._bad = 0  # the torque loops are off: the estimate is not used
+            self._bad = self._invalid = 0  # the torque loops are off: the estimate is not used
         elif check.estimate in (EST_MISSING, EST_INVALID):
             if self._bad == 0:
                 self._bad_since = t
             self._bad += 1
-            if self._bad >= c.estimate_periods:
-                self._fault(t, "estimate", c.on_estimate, f"estimate {check.estimate} for {self._bad} periods "
-                            f"(since t = {self._bad_since:.3f} s)")
+            self._invalid += check.estimate == EST_INVALID
+            if self._bad >= c.estimate_periods or self._invalid >= c.invalid_periods:
+                self._fault(t, "estimate", c.on_estimate, f"estimate {check.estimate} for {self._bad} "
+                            f"period{'s' if self._bad > 1 else ''} (since t = {self._bad_since:.3f} s)")
         else:
-            self._bad = 0
+            self._bad = self._invalid = 0
         if c.max_sample_age > 0 and check.age > c.max_sample_age:
             self.stale(t, check.age)
         margin = np.broadcast_to(np.asarray(c.limit_margin, float), self.lower.shape)
@@ -357,6 +373,7 @@ class SupervisedArm:
         self.supervisor = supervisor
         self._off: _Off | None = None
         self._last_state = supervisor.state
+        self._slow: np.ndarray | None = None  # the torque integrals' low-pass (transfer_filter), while running
 
     @property
     def needs_estimate(self) -> bool:
@@ -371,6 +388,7 @@ class SupervisedArm:
         self.controller.reset()
         self.supervisor.reset(t)
         self._off = None
+        self._slow = None
 
     def rearm(self, t: float) -> tuple[bool, str]:
         """:meth:`Supervisor.rearm`; on success the laws restart from a fresh state (integral zero)."""
@@ -378,7 +396,15 @@ class SupervisedArm:
         if ok:
             self.controller.reset()
             self._off = None
+            self._slow = None
         return ok, text
+
+    def _track(self, integral: np.ndarray) -> None:
+        tau = self.supervisor.config.transfer_filter
+        if tau <= 0 or self._slow is None or self._slow.shape != integral.shape:
+            self._slow = integral.copy()
+            return
+        self._slow += (1.0 - math.exp(-self.supervisor.config.period / tau)) * (integral - self._slow)
 
     def _ramp(self, t: float, start: float) -> float:
         T = self.supervisor.config.transfer_time
@@ -395,8 +421,9 @@ class SupervisedArm:
         status = sup.before(check)
         n = len(ctl.joints)
         torque = np.array(ctl.needs_estimate, dtype=bool)
-        if status.state != RUNNING and self._off is None:  # torque loops off: remember their integral
-            self._off = _Off(np.array([j.state.integral if torque[i] else 0.0 for i, j in enumerate(ctl.joints)]), t)
+        if status.state != RUNNING and self._off is None:  # torque loops off: what is transferred of the integral
+            now = np.array([j.state.integral if torque[i] else 0.0 for i, j in enumerate(ctl.joints)])
+            self._off = _Off(now if self._slow is None else self._slow.copy(), t)
             for i, j in enumerate(ctl.joints):
                 if torque[i]:
                     j.state.integral = 0.0
@@ -405,6 +432,7 @@ class SupervisedArm:
             usable = check.estimate in (EST_OK, EST_UNUSED)
             outs = ctl.update(q, v, qd, qd_dot, tau_est=tau_est if usable else None, tau_ff=tau_ff,
                               tau_ref=tau_ref, hold_integral=not usable)
+            self._track(np.array([o.integral if torque[i] else 0.0 for i, o in enumerate(outs)]))
         else:
             off = self._off
             ramp = self._ramp(t, off.t) * off.integral
