@@ -138,6 +138,34 @@ def test_a_stray_publisher_is_refused_by_the_actuator_gate_and_the_arm_resumes(p
 
 
 @pytest.mark.slow
+def test_a_refusing_gate_stops_the_loop_which_never_winds_up_against_the_brakes(puma):
+    """Supervised, the controller reads the gate's safety state (arm_sim's safety_state): refusing stops it
+    (trigger actuator) on the first sample after the refusal; braked, its torque loop no longer integrates, so
+    the command stays at the hold's (without the actuator trigger the integral winds up: 8.7 -> 67.8 N·m in the 0.3 s braked)."""
+    from experiments import fault_campaign as fc
+
+    sc = fc.scenario(fc.fault_spec("stray_command", puma, 0.5, 0.3, 0.5))
+    tr, m, verdict = fc.run_scenario(puma, sc, 1.5)
+    (t_first, trigger, state), *_ = verdict["supervisor_transitions"]
+    assert (trigger, state) == ("actuator", "stopped")
+    inside = (tr.t >= 0.5 + 2 * puma.period - 1e-9) & (tr.t < 0.8 - 1e-9)
+    j = puma.joint
+    limit = float(puma.limit[j])
+    wound = fc.scenario(fc.fault_spec("stray_command", puma, 0.5, 0.3, 0.5))
+    puma.values["supervisor.on_actuator"] = "off"
+    try:
+        tr_off, _, _ = fc.run_scenario(puma, wound, 1.5)
+    finally:
+        puma.values["supervisor.on_actuator"] = "stop"
+    print(f"\nbraked: |command| up to {np.max(np.abs(tr.joint_command[inside])):.2f} N·m with the actuator trigger, "
+          f"{np.max(np.abs(tr_off.joint_command[inside])):.2f} N·m without")
+    assert np.max(np.abs(tr_off.joint_command[inside])) >= 0.5 * limit  # the windup it prevents (0.3 s braked)
+    assert np.max(np.abs(tr.joint_command[inside])) < 0.2 * limit
+    assert m.final_state == "stopped" and "actuators not acting: driver refusing" in verdict["stop_reason"]
+    assert not verdict["unsafe"]
+
+
+@pytest.mark.slow
 def test_a_killed_estimator_is_caught_by_the_supervisor_and_missed_without_it(puma):
     from experiments import fault_campaign as fc
 
@@ -175,7 +203,9 @@ def test_an_implausible_spike_is_flagged_at_its_own_sample_and_not_used(puma):
 
     tr, m, verdict = fc.run_scenario(puma, fc.canonical("spike", puma, onset=0.5), 1.0)
     assert verdict["implausible_wrenches"] == 1  # ft_estimator answered that sample with NaN efforts
-    assert m.detection_periods == 0 and int(tr.flagged.sum()) == 1
-    assert m.final_state == "running"  # one invalid sample is below supervisor.estimate_periods
+    assert m.detection_periods == 0 and m.safe_periods == 0
+    # an invalid estimate is the estimate fault on its first sample (supervisor.invalid_periods 1): degraded
+    assert m.final_state == "degraded" and "estimate invalid for 1 period" in verdict["stop_reason"]
+    assert not verdict["unsafe"]
     _, bare, _ = fc.run_scenario(puma, fc.canonical("spike", puma, onset=0.5), 1.0, supervised=False)
     assert bare.detection_periods is None

@@ -184,6 +184,25 @@ def test_fallback_laws_and_config_errors():
         SupervisorConfig(max_sample_age=math.nan)
 
 
+def test_actuators_not_acting_stop_the_loop_and_freeze_its_integrators():
+    """The driver's safety state refusing / stopped (arm_sim's brakes on): the loop stops with the reason; the
+    torque integral no longer grows although the arm (braked) never reaches the desired position."""
+    a = arm(transfer_time=0.02, estimate_periods=1)
+    for k in range(5):
+        outs, _ = step(a, k, qd=0.1)  # integral grows 2 N·m per sample
+    sup = a.supervisor
+    assert not sup.actuators(0.05, "waiting") and not sup.actuators(0.05, "running") and sup.state == RUNNING
+    assert sup.actuators(0.05, "refusing", "2 publishers on effort_command")
+    assert sup.state == STOPPED and sup.status.trigger == "actuator"
+    assert sup.status.reason == "actuators not acting: driver refusing (2 publishers on effort_command)"
+    for k in range(5, 100):  # braked: q stays 0, the desired 0.1 rad
+        outs, s = step(a, k, qd=0.1)
+    assert s.state == STOPPED and a.controller.joints[0].state.integral == 0.0
+    assert outs[0].command == pytest.approx(0.0) and outs[0].integral == 0.0  # held where it stopped, ramp over
+    b = arm(on_actuator="off")
+    assert not b.supervisor.actuators(0.0, "stopped") and b.supervisor.state == RUNNING
+
+
 def test_same_inputs_same_outputs():
     def run():
         a = arm(limit=20.0, saturation_time=0.05)

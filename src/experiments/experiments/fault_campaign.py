@@ -209,6 +209,14 @@ class GatedSim:
         self.states.append(self.gate.state)
         return self.faulty.advance(effort)
 
+    def driver_state(self, k: int) -> tuple[str, str]:
+        """(state, reason) of the gate's ``safety_state`` as the controller has it when it answers sample ``k``:
+        as arm_sim published it after the command of sample k - 1 (a change of the publisher count is seen by
+        the gate on the command after the stray's onset and published at once, before the next sample)."""
+        if k == 0 or not self.states:
+            return "waiting", ""
+        return self.states[min(k, len(self.states)) - 1], self.gate.status.reason
+
 
 def _missing_step(step: Step, time: float) -> bool:
     """Whether the injector's ``step`` of the sample at ``time`` left the estimator without a usable wrench
@@ -329,7 +337,8 @@ class _PositionRig:
             estimator = CheckedEstimator(estimator, Plausibility(self.model))
         steps = int(round(duration / self.period))
         step = PositionStep(self.model, controller, traj, steps, estimator, bool(self.values["gravity_feedforward"]),
-                            supervisor=sup, relayed=lambda k, s: not _missing(gated.faulty, s))
+                            supervisor=sup, relayed=lambda k, s: not _missing(gated.faulty, s),
+                            actuators=gated.driver_state if supervised else None)
         _, n = closed_loop(gated, sample, step, steps)
         rec = step.record(n)
         gate = np.array(gated.states[:n], dtype=object)
@@ -406,6 +415,8 @@ class ForceLoop:
         tau_est = np.zeros(bench.n) if self.est is None else self.est
         if k < self.session.tare_samples and inputs == EST_OK:
             tau_est = np.zeros(bench.n)  # the bench's rule: no estimate is used during the tare
+        if self.session.guard is not None:  # arm_sim's safety_state, as force_controller has it (GatedSim)
+            self.session.guard.actuators(stamp * 1e-9, *self.gated.driver_state(k))
         out = self.session.step(s.position, s.velocity, wrench, tau_est, inputs, now=stamp * 1e-9)
         self.t[k], self.missing[k] = t, missing
         self.error[k] = s.true_position[j] - bench.q0[j]

@@ -96,11 +96,15 @@ class PositionStep:
 
     def __init__(self, model, controller: ArmController, trajectory: Trajectory, steps: int,
                  estimator: TorqueEstimator | None, gravity_ff: bool, abort=None,
-                 supervisor: Supervisor | None = None, relayed=None, plausibility: Plausibility | None = None):
+                 supervisor: Supervisor | None = None, relayed=None, plausibility: Plausibility | None = None,
+                 actuators=None):
         self.model, self.controller, self.trajectory = model, controller, trajectory
         self.estimator, self.gravity_ff, self.abort = estimator, gravity_ff, abort
         self.arm = None if supervisor is None else SupervisedArm(controller, supervisor)
         self.relayed = relayed  # relayed(k, sample) -> False: sample k's wrench never reached the estimator
+        #: actuators(k) -> (state, reason): the actuator driver's safety state as the node has it when it answers
+        #: sample k (arm_sim's ``safety_state``), None: not modelled
+        self.actuators = actuators
         self.states = np.empty(steps, dtype=object)
         self.plausibility = plausibility
         self.implausible = 0  # samples whose wrench the checks rejected
@@ -141,6 +145,8 @@ class PositionStep:
                                           tau_est=None if bad else est, tau_ff=ff, tau_ref=sp.torque,
                                           hold_integral=bad)
         else:  # what the joint_controller node does with the sample (its stamp time, its estimate's status)
+            if self.actuators is not None:
+                self.arm.supervisor.actuators(stamp * 1e-9, *self.actuators(k))
             if not self.arm.needs_estimate:
                 status = EST_UNUSED
             outs, sup = self.arm.update(SampleCheck(stamp * 1e-9, status), sample.position, sample.velocity,

@@ -30,7 +30,9 @@ supervisor"): an estimate whose efforts are NaN (ft_estimator's mark of an impla
 invalid input for its stamp, answered (the force law not stepped on it), not dropped; a sample
 answered without its wrench or estimate (timeout) counts as missing. Once the force task is off
 (degraded / stopped: the task joint held) samples no longer wait for their inputs; a sample older than
-``supervisor.max_sample_age`` (realtime) is never commanded. ``~/emergency_stop`` and ``~/rearm``
+``supervisor.max_sample_age`` (realtime) is never commanded. The actuator driver's ``safety_state`` (arm_sim's topic; a hardware
+bridge publishes the same) ``refusing`` or ``stopped`` stops the task (trigger ``actuator``): the commands do
+not act, the brakes hold the arm. ``~/emergency_stop`` and ``~/rearm``
 (std_srvs/Trigger; a re-arm starts the force task again with a new tare), the state on
 ``~/safety_state`` (diagnostic_msgs/DiagnosticStatus, transient local; values state, reason, since,
 trigger, faults, stop_mode, as joint_controller's) and in the diagnostics at ERROR until reset.
@@ -133,6 +135,11 @@ class ForceControllerNode(Node):
             depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.create_service(Trigger, "~/emergency_stop", self._srv_emergency_stop)
         self.create_service(Trigger, "~/rearm", self._srv_rearm)
+        # the actuator driver's safety state (arm_sim's, a hardware bridge's): refusing / stopped = the commands
+        # do not act; transient local: the current state at once
+        self.driver_state = ""
+        self.create_subscription(DiagnosticStatus, "safety_state", self._on_driver_state, QoSProfile(
+            depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.create_subscription(JointState, JOINT_STATES, self._on_joint_states, qos)
         self.create_subscription(WrenchStamped, WRENCH, self._on_wrench, qos)
         self.create_subscription(JointState, ESTIMATE, self._on_estimate, qos)
@@ -229,6 +236,17 @@ class ForceControllerNode(Node):
         for a in step.answers:
             self._answer(a)
         self._release()
+
+    def _on_driver_state(self, msg: DiagnosticStatus) -> None:
+        values = {kv.key: kv.value for kv in msg.values}
+        self.driver_state = values.get("state", "")
+        try:
+            since = float(values.get("since", ""))
+        except ValueError:
+            since = self._now()
+        if self.guard.actuators(since, self.driver_state, msg.message):
+            self._safety_changed()
+            self._release()
 
     @property
     def guard(self) -> Supervisor:

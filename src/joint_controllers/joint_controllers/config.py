@@ -107,6 +107,8 @@ def supervisor_params() -> list[Param]:
         Param("supervisor.on_stale_sample", d.on_stale_sample, f"stale-sample fault {react}", choices=sv.REACTIONS),
         Param("supervisor.on_tracking", d.on_tracking, f"tracking fault {react}", choices=sv.REACTIONS),
         Param("supervisor.on_joint_limit", d.on_joint_limit, f"joint-limit fault {react}", choices=sv.REACTIONS),
+        Param("supervisor.on_actuator", d.on_actuator, "actuator fault (the driver's safety_state refusing or "
+              f"stopped: the commands do not act) {react}", choices=sv.REACTIONS),
         Param("supervisor.stop_mode", d.stop_mode, "stopped: hold = hold the position on the fallback law (IEC "
               "60204-1 category 2); zero = hold for zero_after, then ramp the effort to zero (category 1, for "
               "an arm whose brakes take over)", choices=sv.STOP_MODES),
@@ -139,7 +141,8 @@ def supervisor_config(values: dict, period: float | None = None) -> sv.Superviso
         limit_margin=float(values["supervisor.limit_margin"]),
         on_estimate=values["supervisor.on_estimate"], on_saturation=values["supervisor.on_saturation"],
         on_stale_sample=values["supervisor.on_stale_sample"], on_tracking=values["supervisor.on_tracking"],
-        on_joint_limit=values["supervisor.on_joint_limit"], stop_mode=values["supervisor.stop_mode"],
+        on_joint_limit=values["supervisor.on_joint_limit"], on_actuator=values["supervisor.on_actuator"],
+        stop_mode=values["supervisor.stop_mode"],
         transfer_time=float(values["supervisor.transfer_time"]),
         transfer_filter=float(values["supervisor.transfer_filter"]), zero_after=float(values["supervisor.zero_after"]),
         rearm_window=float(values["supervisor.rearm_window"]))

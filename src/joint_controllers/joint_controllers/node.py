@@ -54,7 +54,10 @@ an *invalid* estimate for its stamp: the sample is answered (integral held, neve
 dropped. Once the torque loops are off (degraded, stopped) samples no longer wait for their estimate.
 A sample older than ``supervisor.max_sample_age`` (the newest joint_states stamp minus its own; only
 in realtime mode can it be > 0) is never commanded: it stops the loop, and the fresh samples after it
-are answered with the hold. Services ``~/emergency_stop`` and ``~/rearm`` (std_srvs/Trigger; after a
+are answered with the hold. The actuator driver's state is read from ``safety_state`` (arm_sim's topic, the contract of a hardware
+bridge: diagnostic_msgs/DiagnosticStatus, transient local, value ``state``): ``refusing`` or ``stopped`` means
+the commands do not act (the brakes hold the arm), so the loop stops (trigger ``actuator``, reaction
+``supervisor.on_actuator``) rather than wind its integrators up against the brakes. Services ``~/emergency_stop`` and ``~/rearm`` (std_srvs/Trigger; after a
 re-arm the laws and the trajectory restart from where the arm is, as after a time-source restart).
 The state is on ``~/safety_state`` (diagnostic_msgs/DiagnosticStatus, reliable, transient local, so a
 late subscriber gets the current state; node-private so it never clashes with arm_sim's
@@ -140,6 +143,11 @@ class JointControllerNode(Node):
         self.create_service(Trigger, "~/rearm", self._srv_rearm)
         self.create_subscription(JointState, "joint_states", self._on_joint_states, qos)
         self.create_subscription(JointState, ESTIMATE, self._on_estimate, qos)
+        # the actuator driver's safety state (arm_sim's, a hardware bridge's): its commands do not act while it
+        # refuses or is stopped (README "Actuator safety"); transient local: the current state at once
+        self.driver_state = ""
+        self.create_subscription(DiagnosticStatus, "safety_state", self._on_driver_state, QoSProfile(
+            depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.create_subscription(JointState, "joint_setpoint", self._on_setpoint,
                                  QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.create_timer(1.0, self._publish_diagnostics)
@@ -271,6 +279,17 @@ class JointControllerNode(Node):
     def _release(self) -> None:
         """Answer the samples that no longer wait (the torque loops went off: no estimate needed)."""
         self._answer_all(self.lockstep.require(self._needs()))
+
+    def _on_driver_state(self, msg: DiagnosticStatus) -> None:
+        values = {kv.key: kv.value for kv in msg.values}
+        self.driver_state = values.get("state", "")
+        try:
+            since = float(values.get("since", ""))
+        except ValueError:
+            since = self._now()
+        if self.arm.supervisor.actuators(since, self.driver_state, msg.message):
+            self._safety_changed()
+            self._release()
 
     def _on_setpoint(self, msg: JointState) -> None:
         if self.spec.type != "setpoint":
@@ -470,6 +489,7 @@ class JointControllerNode(Node):
                          KeyValue(key="last_stamp", value="" if self.last_stamp is None else f"{self.last_stamp * 1e-9:.6f}"),
                          KeyValue(key="laws", value=",".join(c.law for c in self.controller.configs)),
                          KeyValue(key="late_setpoints", value=str(self.late_setpoints)),
+                         KeyValue(key="driver_state", value=self.driver_state),
                          KeyValue(key="safety_state", value=st.state), KeyValue(key="safety_reason", value=st.reason),
                          KeyValue(key="safety_since", value=f"{st.since:.6f}")]
         self.pub_diag.publish(DiagnosticArray(status=[status]))

@@ -52,6 +52,10 @@ trigger            condition                                                    
                    by more than 0.5 rad). Reason: ``"{j} tracking error 0.61 rad > 0.5 rad"``.
 ``joint_limit``    a joint within ``limit_margin`` rad of a URDF position limit.         stop
                    Reason: ``"{j} at 2.61 rad, within 0.01 rad of its limit 2.62"``.
+``actuator``       the actuator driver's safety state (arm_sim's ``safety_state``; a        stop
+                   hardware bridge publishes the same) is ``refusing`` or ``stopped``: the
+                   commands do not act, the brakes hold the arm (:meth:`Supervisor.actuators`).
+                   Reason: ``"actuators not acting: driver refusing (..its reason..)"``.
 ``emergency_stop`` :meth:`Supervisor.emergency_stop` (the node's ``~/emergency_stop``).   stop
 =================  ==================================================================  ===========
 
@@ -100,7 +104,11 @@ STOP_MODES = ("hold", "zero")
 OK, WARN, ERROR = 0, 1, 2  # diagnostic_msgs/DiagnosticStatus levels
 #: what the node knows about the torque estimate of the sample it answers
 EST_OK, EST_MISSING, EST_INVALID, EST_UNUSED = "ok", "missing", "invalid", "unused"
-TRIGGERS = ("estimate", "stale_sample", "saturation", "tracking", "joint_limit", "emergency_stop", "force")
+TRIGGERS = ("estimate", "stale_sample", "saturation", "tracking", "joint_limit", "actuator", "emergency_stop",
+            "force")
+#: the actuator driver's safety states (arm_sim's ``safety_state``, a hardware bridge's alike) in which the
+#: commands do not act: the safe effort (brakes) is applied whatever is commanded
+ACTUATORS_NOT_ACTING = ("refusing", "stopped")
 
 
 @dataclass(frozen=True)
@@ -125,6 +133,7 @@ class SupervisorConfig:
     on_stale_sample: str = "stop"
     on_tracking: str = "stop"
     on_joint_limit: str = "stop"
+    on_actuator: str = "stop"
     stop_mode: str = "hold"
     transfer_time: float = 0.1  # s, ramp of the torque integral (and of a zero stop) to zero
     transfer_filter: float = 0.25  # s, time constant of the low-pass of the torque integral that is transferred
@@ -132,7 +141,7 @@ class SupervisorConfig:
     rearm_window: float = 0.0  # s of plausible inputs that re-arm a degraded loop; 0 = ~/rearm only
 
     def __post_init__(self):
-        for key in ("on_estimate", "on_saturation", "on_stale_sample", "on_tracking", "on_joint_limit"):
+        for key in ("on_estimate", "on_saturation", "on_stale_sample", "on_tracking", "on_joint_limit", "on_actuator"):
             if getattr(self, key) not in REACTIONS:
                 raise ValueError(f"supervisor.{key} = '{getattr(self, key)}' is not one of {list(REACTIONS)}")
         if self.stop_mode not in STOP_MODES:
@@ -248,6 +257,19 @@ class Supervisor:
         c = self.config
         self._fault(t, "stale_sample", c.on_stale_sample, f"sample answered {age:.3f} s old > "
                     f"max_sample_age {c.max_sample_age:g} s")
+
+    def actuators(self, t: float, state: str, reason: str = "") -> bool:
+        """The ``actuator`` trigger: the actuator driver reports ``state`` (its ``safety_state``: ``waiting``,
+        ``running``, ``refusing``, ``stopped``; ``reason`` its message). In ``refusing`` / ``stopped`` the
+        commands do not act (the brakes hold the arm), so an integrator of the loop would wind up on an error
+        the arm cannot close: the fault (reaction ``on_actuator``, default stop: every joint held where it is,
+        the torque loops off, the pid integrals no longer fed an error). Whether the status changed."""
+        if state not in ACTUATORS_NOT_ACTING:
+            return False
+        before = self.status
+        self._fault(t, "actuator", self.config.on_actuator, f"actuators not acting: driver {state}"
+                    + (f" ({reason})" if reason else ""))
+        return self.status is not before
 
     def rearm(self, t: float) -> tuple[bool, str]:
         """Clear a latched fault: back to running (the caller restarts its laws). (success, what happened)."""
