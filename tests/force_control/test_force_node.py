@@ -311,7 +311,8 @@ def test_node_a_missing_estimate_times_out_and_time_going_back_restarts_the_tare
 
 def test_session_supervisor_invalid_estimate_holds_the_task_joint_and_latches(bench):
     """Every effort NaN from sample 0.3 s of the force task on (ft_estimator's invalid mark): the force law is not
-    stepped on them, the second one takes the force task off (degraded, reason and stamp), the task joint is held
+    stepped on them, the first one takes the force task off (supervisor.invalid_periods 1: degraded, reason and
+    stamp), the task joint is held
     where that began, and good estimates later do not clear it; ~/rearm's Supervisor.rearm does."""
     from ft_estimator.torque_map import torque_map
     from joint_controllers.supervisor import EST_INVALID, EST_OK
@@ -330,17 +331,17 @@ def test_session_supervisor_invalid_estimate_holds_the_task_joint_and_latches(be
         inputs = EST_INVALID if k in bad else EST_OK
         out = session.step(s.position, s.velocity, s.wrench, np.full(5, np.nan) if k in bad else tau, inputs,
                            now=k * T)
-        if k == bad[0] + 1:
+        if k == bad[0]:
             q_at = s.position.copy()
         outs.append(out)
         assert np.all(np.isfinite(out.command))
         s = bench.sim.advance(out.command)
-    first, second = outs[bad[0]], outs[bad[0] + 1]
-    assert first.safety == "running" and second.safety == "degraded"
+    before, first = outs[bad[0] - 1], outs[bad[0]]
+    assert before.safety == "running" and first.safety == "degraded"
     st = session.guard.status
-    assert st.trigger == "estimate" and "estimate invalid for 2 periods" in st.reason
-    assert st.since == pytest.approx((bad[0] + 1) * T)
-    assert all(o.safety == "degraded" and o.stopped for o in outs[bad[0] + 1:]), "latched"
+    assert st.trigger == "estimate" and "estimate invalid for 1 period" in st.reason
+    assert st.since == pytest.approx(bad[0] * T)
+    assert all(o.safety == "degraded" and o.stopped for o in outs[bad[0]:]), "latched"
     assert not session.needs_inputs, "the node no longer waits for wrench and estimate"
     assert abs(s.position[0] - q_at[0]) < 1e-3, "the task joint held where the fault was found"
     assert session.guard.rearm(1.0)[0] and session.needs_inputs
@@ -348,7 +349,8 @@ def test_session_supervisor_invalid_estimate_holds_the_task_joint_and_latches(be
 
 @pytest.mark.parametrize("rig", [{"tare_time": 0.016, "estimate_timeout": 0.0, "law": "integral",
                                   "gains.k_int": 50.0, "hold.at_first_sample": False, "hold.positions": Q0,
-                                  "safety.enabled": False, "force.step.time": 0.0}], indirect=True)
+                                  "safety.enabled": False, "force.step.time": 0.0,
+                                  "supervisor.invalid_periods": 2}], indirect=True)
 def test_node_supervisor_nan_estimates_emergency_stop_rearm_and_safety_state(rig):
     from diagnostic_msgs.msg import DiagnosticStatus
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy

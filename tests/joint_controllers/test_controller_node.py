@@ -219,7 +219,8 @@ def test_a_missing_estimate_times_out_with_the_integral_held_and_a_late_one_is_i
     assert rig.cmds[2].data[0] == pytest.approx(1.0 + 50 * 0.008 * (1.0 - 2.0)), "integrates again"
 
 
-@pytest.mark.parametrize("rig", [(167, {**TORQUE, "supervisor.estimate_periods": 2})], indirect=True)
+@pytest.mark.parametrize("rig", [(167, {**TORQUE, "supervisor.estimate_periods": 2, "supervisor.invalid_periods": 2})],
+                         indirect=True)
 def test_supervisor_invalid_estimate_degrades_latched_state_topic_emergency_stop_and_rearm(rig):
     from diagnostic_msgs.msg import DiagnosticStatus
     from rclpy.qos import DurabilityPolicy
@@ -268,3 +269,32 @@ def test_supervisor_invalid_estimate_degrades_latched_state_topic_emergency_stop
     assert len(rig.cmds) == 8
     rig.est(8 * 8 * MS, [0.0] * 5)
     assert rig.answered(9) and rig.cmds[8].data[0] == pytest.approx(0.0)
+
+
+@pytest.mark.parametrize("rig", [(168, {**TORQUE, "estimate_timeout": 5.0, "supervisor.max_sample_age": 0.02})],
+                         indirect=True)
+def test_start_up_waits_for_the_first_estimate_without_a_stop_then_the_triggers_apply(rig):
+    """Start-up (the supervisor's waiting state): samples come, their estimates do not (an estimator discovered
+    late, realtime): no stop however old they get, none commanded; the first sample with its estimate is
+    answered and the loop runs; from then on a stale sample stops it."""
+    from diagnostic_msgs.msg import DiagnosticStatus
+    from rclpy.qos import DurabilityPolicy
+
+    states = []
+    rig.probe.create_subscription(DiagnosticStatus, "/joint_controller/safety_state", states.append, QoSProfile(
+        depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    value = lambda key: {kv.key: kv.value for kv in states[-1].values}[key] if states else None  # noqa: E731
+    assert rig.spin_until(lambda: value("state") == "waiting") and states[-1].level == b"\x00"
+    for k in range(6):  # 40 ms of samples without an estimate: older than max_sample_age 20 ms
+        rig.js(k * 8 * MS, Q0)
+    rig.spin(0.3)
+    sup = rig.node.arm.supervisor
+    assert not rig.cmds and sup.waiting and sup.state == "running" and not sup.detections
+    assert value("state") == "waiting", "no stop during start-up"
+    rig.est(5 * 8 * MS, [0.0] * 5)  # the first estimate: its sample is answered, the loop runs
+    assert rig.answered(1) and len(rig.cmds) == 1
+    assert rig.spin_until(lambda: value("state") == "running") and not sup.waiting
+    for k in (6, 7, 8, 9):  # after start-up a sample left waiting past max_sample_age stops the loop
+        rig.js(k * 8 * MS, Q0)
+    assert rig.spin_until(lambda: value("state") == "stopped"), [s.message for s in states]
+    assert value("trigger") == "stale_sample" and "max_sample_age" in value("reason")

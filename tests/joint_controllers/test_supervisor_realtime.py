@@ -74,18 +74,11 @@ def test_killed_estimator_never_commands_stale_samples_and_stops(tmp_path, domai
                            durability=DurabilityPolicy.TRANSIENT_LOCAL))
             assert probe.spin_until(lambda: len(answered) > 100, 60), "the loop should run"
             state = lambda: {kv.key: kv.value for kv in safety[-1].values} if safety else {}  # noqa: E731
-            if state().get("state") != "running":
-                # on a loaded machine the first samples can wait for the estimator's discovery longer than
-                # max_sample_age: the supervisor stops on them (a start-up stop, with its reason) until re-armed
-                from std_srvs.srv import Trigger
-
-                assert state().get("trigger") == "stale_sample", state()
-                client = probe.node.create_client(Trigger, "/joint_controller/rearm")
-                assert client.wait_for_service(timeout_sec=10.0)
-                future = client.call_async(Trigger.Request())
-                assert probe.spin_until(future.done, 10) and future.result().success, future.result()
-                assert probe.spin_until(lambda: state().get("state") == "running", 10), state()
-                probe.spin_until(lambda: False, 1.5)  # fresh answers (> 50) after the re-arm
+            # start-up is the supervisor's waiting state: samples that waited for the estimator's discovery
+            # longer than max_sample_age are never commanded, and no stop (no ~/rearm needed)
+            assert probe.spin_until(lambda: state().get("state") == "running", 30), state()
+            assert not any({kv.key: kv.value for kv in s.values}.get("state") == "stopped" for s in safety), \
+                [s.message for s in safety]
             assert state().get("state") == "running", state()
             before = len(answered)
             os.kill(graph.pids["ft_estimator"], signal.SIGKILL)
@@ -107,8 +100,11 @@ def test_killed_estimator_never_commands_stale_samples_and_stops(tmp_path, domai
             # by estimate_timeout (1 s) and more, growing
             assert max(ages) <= max(lag) + MAX_AGE + 4 * PERIOD
             s = state()
-            assert s["trigger"] in ("stale_sample", "estimate") and safety[-1].level == b"\x02"
-            assert "max_sample_age" in s["reason"] or "estimate" in s["reason"]
+            # the first reason: the stale sample, the missing estimate, or arm_sim's watchdog (command_timeout 0.1 s
+            # < max_sample_age here: no command while the samples wait for their estimate) reported on its
+            # safety_state -- the arm braked, the controller stopped with it (trigger actuator)
+            assert s["trigger"] in ("stale_sample", "estimate", "actuator") and safety[-1].level == b"\x02"
+            assert "max_sample_age" in s["reason"] or "estimate" in s["reason"] or "watchdog" in s["reason"]
             drift = np.max(np.abs(positions[-1] - q_stop))
             print(f"joints moved {np.degrees(drift):.3f} deg after the stop")
             assert drift < np.radians(0.5), f"held: the joints moved {np.degrees(drift):.3f} deg after the stop"

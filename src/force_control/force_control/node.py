@@ -294,6 +294,11 @@ class ForceControllerNode(Node):
             self.stale_skipped += 1
             self.guard.stale(stamp * 1e-9, age)
             return
+        if self.guard.waiting and a.missing and age > 0:
+            # start-up: no effort from a sample without its inputs while newer ones have come (the supervisor's
+            # waiting state); lockstep's first sample (nothing newer) is answered, the arm waits for it at rest
+            self.stale_skipped += 1
+            return
         inputs = EST_MISSING if a.missing else EST_OK
         if ESTIMATE in a.inputs and not np.all(np.isfinite(a.inputs[ESTIMATE][self.joint])):
             inputs = EST_INVALID
@@ -348,20 +353,22 @@ class ForceControllerNode(Node):
             return
         g.changed = False
         st = g.status
+        state, reason = g.published
         if st.state == RUNNING:
-            self.get_logger().info(f"safety: {st.state}: {st.reason}")
+            self.get_logger().info(f"safety: {state}: {reason}")
         else:
-            self.get_logger().error(f"safety: {st.state}: {st.reason}")
+            self.get_logger().error(f"safety: {state}: {reason}")
         self.pub_safety.publish(self._safety_status())
         self._publish_diagnostics()
 
     def _safety_status(self) -> DiagnosticStatus:
         g = self.guard
         st = g.status
+        state, reason = g.published
         return DiagnosticStatus(
-            level=bytes([st.level]), name=self.get_fully_qualified_name(), message=st.reason,
+            level=bytes([st.level]), name=self.get_fully_qualified_name(), message=reason,
             hardware_id=self.params["robot"],
-            values=[KeyValue(key="state", value=st.state), KeyValue(key="reason", value=st.reason),
+            values=[KeyValue(key="state", value=state), KeyValue(key="reason", value=reason),
                     KeyValue(key="since", value=f"{st.since:.6f}"), KeyValue(key="trigger", value=st.trigger),
                     KeyValue(key="faults", value=str(st.faults)), KeyValue(key="stop_mode", value=g.config.stop_mode)])
 
@@ -379,6 +386,7 @@ class ForceControllerNode(Node):
         response.success, response.message = g.rearm(self._now())
         if response.success and self.session is not None:  # a new force task: tare again
             self.session = None
+            self.idle_guard.waiting = False  # a re-arm is no start-up
             self.stop_reason = ""
             response.message += "; the force task starts again with a new tare"
         self.pub_safety.publish(self._safety_status())

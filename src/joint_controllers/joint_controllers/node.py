@@ -54,7 +54,9 @@ an *invalid* estimate for its stamp: the sample is answered (integral held, neve
 dropped. Once the torque loops are off (degraded, stopped) samples no longer wait for their estimate.
 A sample older than ``supervisor.max_sample_age`` (the newest joint_states stamp minus its own; only
 in realtime mode can it be > 0) is never commanded: it stops the loop, and the fresh samples after it
-are answered with the hold. The actuator driver's state is read from ``safety_state`` (arm_sim's topic, the contract of a hardware
+are answered with the hold. Start-up is the supervisor's ``waiting`` state (published as such): until the first
+sample with a usable estimate, a stale sample or one without its estimate is no fault and is never
+commanded (lockstep's first sample excepted, nothing newer having come: the arm waits for it at rest). The actuator driver's state is read from ``safety_state`` (arm_sim's topic, the contract of a hardware
 bridge: diagnostic_msgs/DiagnosticStatus, transient local, value ``state``): ``refusing`` or ``stopped`` means
 the commands do not act (the brakes hold the arm), so the loop stops (trigger ``actuator``, reaction
 ``supervisor.on_actuator``) rather than wind its integrators up against the brakes. Services ``~/emergency_stop`` and ``~/rearm`` (std_srvs/Trigger; after a
@@ -117,6 +119,7 @@ class JointControllerNode(Node):
         self.arm = SupervisedArm(self.controller, supervisor(self.params.values, self.model))
         self.newest_ns = None  # the newest joint_states stamp received (the age of a sample is from it)
         self.stale_skipped = 0  # samples never commanded: older than supervisor.max_sample_age
+        self.startup_skipped = 0  # samples never commanded: start-up, without their estimate, newer ones there
         self.spec = trajectory_spec(self.params.values)
         self.trajectory = None
         self.last_sp = None  # the last setpoint used
@@ -361,6 +364,11 @@ class JointControllerNode(Node):
             self.arm.supervisor.stale(stamp * 1e-9, age)
             self._safety_changed()
             return
+        if self.arm.supervisor.waiting and est is None and age > 0 and self.arm.needs_estimate:
+            # start-up: no effort from a sample without its estimate while newer ones have come (realtime, the
+            # estimator not discovered yet); lockstep's first sample (nothing newer) is answered, the arm waits
+            self.startup_skipped += 1
+            return
         if (self.params["trajectory.setpoint.wait"] and self.spec.type == "setpoint"
                 and (self.stream_ns is None or stamp > self.stream_ns)):
             self.awaiting[stamp] = (q, v, est, hold)  # answered once the setpoint stream reaches it
@@ -413,19 +421,21 @@ class JointControllerNode(Node):
             return
         sup.changed = False
         st = sup.status
+        state, reason = sup.published
         if st.state == RUNNING:
-            self.get_logger().info(f"safety: {st.state}: {st.reason}")
+            self.get_logger().info(f"safety: {state}: {reason}")
         else:
-            self.get_logger().error(f"safety: {st.state}: {st.reason}")
+            self.get_logger().error(f"safety: {state}: {reason}")
         self._publish_safety()
         self._publish_diagnostics()
 
     def _safety_status(self) -> DiagnosticStatus:
         st = self.arm.supervisor.status
+        state, reason = self.arm.supervisor.published
         return DiagnosticStatus(
-            level=bytes([st.level]), name=self.get_fully_qualified_name(), message=st.reason,
+            level=bytes([st.level]), name=self.get_fully_qualified_name(), message=reason,
             hardware_id=self.params["robot"],
-            values=[KeyValue(key="state", value=st.state), KeyValue(key="reason", value=st.reason),
+            values=[KeyValue(key="state", value=state), KeyValue(key="reason", value=reason),
                     KeyValue(key="since", value=f"{st.since:.6f}"), KeyValue(key="trigger", value=st.trigger),
                     KeyValue(key="faults", value=str(st.faults)),
                     KeyValue(key="stop_mode", value=self.arm.supervisor.config.stop_mode)])
@@ -480,6 +490,9 @@ class JointControllerNode(Node):
             status.message += f", {self.timeouts} samples answered without their estimate (timeout)"
         if self.stale_skipped:
             status.message += f", {self.stale_skipped} stale samples never commanded"
+        if self.startup_skipped:
+            status.message += (f", {self.startup_skipped} start-up samples never commanded (no estimate yet, "
+                               "newer samples there)")
         st = self.arm.supervisor.status
         if st.state != RUNNING:  # latched until ~/rearm
             status.level = DiagnosticStatus.ERROR
@@ -490,7 +503,8 @@ class JointControllerNode(Node):
                          KeyValue(key="laws", value=",".join(c.law for c in self.controller.configs)),
                          KeyValue(key="late_setpoints", value=str(self.late_setpoints)),
                          KeyValue(key="driver_state", value=self.driver_state),
-                         KeyValue(key="safety_state", value=st.state), KeyValue(key="safety_reason", value=st.reason),
+                         KeyValue(key="safety_state", value=self.arm.supervisor.published[0]),
+                         KeyValue(key="safety_reason", value=self.arm.supervisor.published[1]),
                          KeyValue(key="safety_since", value=f"{st.since:.6f}")]
         self.pub_diag.publish(DiagnosticArray(status=[status]))
 

@@ -59,6 +59,15 @@ trigger            condition                                                    
 ``emergency_stop`` :meth:`Supervisor.emergency_stop` (the node's ``~/emergency_stop``).   stop
 =================  ==================================================================  ===========
 
+Start-up (``waiting``, published as the state ``waiting``, level OK): from a new run (not a re-arm) until
+the first sample answered with a usable estimate (or, with no torque law, the first sample). While
+waiting, a sample without its estimate is no fault (the estimator may not be discovered yet: no
+``estimate`` count) and a stale one no stop (:meth:`Supervisor.stale` does nothing); the nodes never
+command either (a stale sample is never commanded; a sample without its estimate only if no newer one
+has come -- lockstep's first sample, which the arm waits for at rest -- with the torque integral held,
+as every sample without its estimate). An invalid estimate (an implausible wrench) is a fault while
+waiting too. From the first usable estimate on every trigger applies.
+
 A reaction is ``degrade``, ``stop`` or ``off`` (the trigger is ignored). ``degrade`` from
 ``degraded`` is a ``stop`` (a second fault while already on the fallback law). The first reason is
 kept while the state holds (later faults are counted, not overwritten), and the state is latched:
@@ -220,6 +229,8 @@ class Supervisor:
         self._sat_i = 0
         self._plausible_since: float | None = None
         self.detections: list[tuple[float, str, str]] = []  # (t, trigger, state entered), every transition
+        #: start-up (a new run, a re-arm): no usable estimate has come yet (module docstring, "Start-up")
+        self.waiting = True
 
     # ------------------------------------------------------------ transitions
     @property
@@ -255,6 +266,8 @@ class Supervisor:
     def stale(self, t: float, age: float) -> None:
         """The ``stale_sample`` trigger: a sample of time ``t`` is ``age`` s old (> ``max_sample_age``)."""
         c = self.config
+        if self.waiting:  # start-up: the first samples wait for the estimator's discovery; never commanded
+            return
         self._fault(t, "stale_sample", c.on_stale_sample, f"sample answered {age:.3f} s old > "
                     f"max_sample_age {c.max_sample_age:g} s")
 
@@ -271,12 +284,20 @@ class Supervisor:
                     + (f" ({reason})" if reason else ""))
         return self.status is not before
 
+    @property
+    def published(self) -> tuple[str, str]:
+        """(state, reason) as the nodes publish them: ``waiting`` during start-up, else the status'."""
+        if self.waiting and self.status.state == RUNNING:
+            return "waiting", "waiting for the first usable torque estimate (start-up: no trigger yet)"
+        return self.status.state, self.status.reason
+
     def rearm(self, t: float) -> tuple[bool, str]:
         """Clear a latched fault: back to running (the caller restarts its laws). (success, what happened)."""
         s = self.status
         if s.state == RUNNING:
             return False, "nothing to re-arm: state running"
         self.reset(t)
+        self.waiting = False  # a re-arm is no start-up: the triggers apply at once
         self.status = SupervisorStatus(RUNNING, OK, f"re-armed by ~/rearm (was {s.state}: {s.reason})", "", t, 0)
         return True, f"re-armed ({s.state}: {s.reason} cleared)"
 
@@ -285,8 +306,12 @@ class Supervisor:
         """The input checks of one sample (estimate, age, joint limits), before it is answered; the status
         to answer it with."""
         c, t = self.config, check.t
-        if self.state != RUNNING:
-            self._bad = self._invalid = 0  # the torque loops are off: the estimate is not used
+        if self.waiting and check.estimate in (EST_OK, EST_UNUSED):
+            self.waiting = False  # the first usable estimate: the triggers apply from here on
+            self.changed = True
+        if self.state != RUNNING or (self.waiting and check.estimate == EST_MISSING):
+            # the torque loops are off (the estimate is not used), or start-up: the estimator not there yet
+            self._bad = self._invalid = 0
         elif check.estimate in (EST_MISSING, EST_INVALID):
             if self._bad == 0:
                 self._bad_since = t
@@ -353,6 +378,7 @@ class Supervisor:
             elif self._plausible_since is not None and t - self._plausible_since >= c.rearm_window - 1e-9:
                 was = self.status
                 self.reset(t)
+                self.waiting = False
                 self.status = SupervisorStatus(RUNNING, OK, f"re-armed after {c.rearm_window:g} s of plausible "
                                                f"inputs (was: {was.reason})", "", t, 0)
                 self.detections.append((t, "rearm_window", RUNNING))
