@@ -219,8 +219,9 @@ def test_a_missing_estimate_times_out_with_the_integral_held_and_a_late_one_is_i
     assert rig.cmds[2].data[0] == pytest.approx(1.0 + 50 * 0.008 * (1.0 - 2.0)), "integrates again"
 
 
-@pytest.mark.parametrize("rig", [(167, {**TORQUE, "supervisor.estimate_periods": 2, "supervisor.invalid_periods": 2})],
-                         indirect=True)
+@pytest.mark.parametrize("rig", [(167, {**TORQUE, "supervisor.estimate_periods": 2, "supervisor.invalid_periods": 2,
+                                        # degraded with the arm off its path from the first sample on: no bound
+                                        "supervisor.degraded_tracking": 0.0})], indirect=True)
 def test_supervisor_invalid_estimate_degrades_latched_state_topic_emergency_stop_and_rearm(rig):
     from diagnostic_msgs.msg import DiagnosticStatus
     from rclpy.qos import DurabilityPolicy

@@ -15,7 +15,7 @@ G = Gains(kp=100.0, kd=10.0, k_int=20.0)
 
 def arm(law="torque", limit=50.0, **cfg):
     ctl = ArmController([JointConfig(law=law, gains=G, period=T, effort_limit=limit, name="j1")])
-    cfg = {"tracking_limit": math.inf, "limit_margin": 0.0, **cfg}
+    cfg = {"tracking_limit": math.inf, "limit_margin": 0.0, "degraded_tracking": 0.0, **cfg}
     sup = Supervisor(SupervisorConfig(period=T, **cfg), ["j1"], [-1.0], [1.0])
     return SupervisedArm(ctl, sup)
 
@@ -201,6 +201,32 @@ def test_actuators_not_acting_stop_the_loop_and_freeze_its_integrators():
     assert outs[0].command == pytest.approx(0.0) and outs[0].integral == 0.0  # held where it stopped, ramp over
     b = arm(on_actuator="off")
     assert not b.supervisor.actuators(0.0, "stopped") and b.supervisor.state == RUNNING
+
+
+def test_a_degraded_loop_that_loses_its_accuracy_stops_on_the_bound_derived_from_its_running_error():
+    """degraded_tracking: a torque-law joint whose error on the fallback law passes 2x the largest it had while
+    running (samples older than saturation_time) stops the loop with the reason; running, no bound applies."""
+    a = arm(estimate_periods=1, saturation_time=0.05, degraded_tracking=2.0)  # 5 samples of delay
+    for k in range(20):  # running, error up to 0.01 rad (a large error running is no fault: no bound)
+        _, s = step(a, k, q=0.0, qd=0.01 if k < 10 else 0.002)
+    for k in range(20, 25):  # the fault's first samples raise no bound: 0.3 rad within saturation_time
+        _, s = step(a, k, q=0.0, qd=0.3)
+    assert s.state == RUNNING
+    _, s = step(a, 25, EST_INVALID, q=0.0, qd=0.015)
+    assert s.state == DEGRADED  # 0.015 <= 2 x 0.01
+    _, s = step(a, 26, EST_OK, q=0.0, qd=0.021)
+    assert s.state == STOPPED and s.trigger == "tracking"
+    assert "j1 tracking error 0.021 rad on the fallback law > 2 x its largest while running (0.01 rad)" in s.reason
+    b = arm(estimate_periods=1, degraded_tracking=0.0)
+    step(b, 0)
+    _, s = step(b, 1, EST_INVALID, qd=0.5)
+    _, s = step(b, 2, EST_OK, qd=0.5)
+    assert s.state == DEGRADED  # off
+    c = arm(law="pd", estimate_periods=1, degraded_tracking=2.0)  # no torque law: the fallback is the law itself, not watched
+    step(c, 0)
+    c.supervisor.fault(0.01, "force", "degrade", "test")
+    _, s = step(c, 2, qd=0.5)
+    assert s.state == DEGRADED
 
 
 def test_same_inputs_same_outputs():

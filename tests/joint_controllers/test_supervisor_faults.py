@@ -15,10 +15,11 @@ fault from 0.5 s. Stated bounds for this task:
   the fine-motion triangle spans 0.2 deg; 1 deg is 10 mm at the PUMA's 0.6 m reach -- and below 2 deg in
   the limit cycle, which drives joint 1 at full effort (±97.6 N·m) until it is caught;
 * plausible-looking faults (offset, drift, frozen reading): 2 s after the fault ends the error RMS is within
-  2x the fault-free run's over the same window, or the loop is stopped with its reason. This needs the task's
-  tracking bound (``supervisor.tracking_limit``, off by default): 0.1 deg here (9x the fault-free maximum
-  error 0.011 deg). Without it the torque loop goes on after these faults in a sustained oscillation below the
-  effort limit (about 12x its fault-free RMS, README "Controller safety supervisor").
+  2x the fault-free run's over the same window, or the loop is stopped with its reason, with the default
+  configuration: ft_estimator's plausibility rejects the offset's step and the drift's or the frozen reading's
+  end (an invalid estimate: degraded at once), and the degraded loop, whose fallback (PD, joint 1 stuck in its
+  friction) cannot hold the torque loop's accuracy, stops on ``supervisor.degraded_tracking`` (2x the largest
+  error it had while running).
 
 And the Titan II joint 3 torque loop with the PD outer loop (titan-triangle-1.5's torque_pd): a dropout
 caught within 3 periods, degraded; the offset does not latch anything; a fault adds at most 0.5 deg to the
@@ -41,7 +42,6 @@ ONSET = 0.5  # s
 AFTER = 2.5  # s simulated after the fault ends
 EXCURSION = math.radians(1.0)
 EXCURSION_CYCLE = math.radians(2.0)  # a bang-bang cycle drives joint 1 at full effort until it is caught
-TRACKING = math.radians(0.1)
 
 
 def _setup(name="puma-fine-triangle", controller="torque"):
@@ -116,13 +116,22 @@ def excursion(rec) -> float:
     return float(e)
 
 
+def assert_fallback_stop(rec) -> None:
+    """A degraded PUMA fine-motion loop stops when its fallback law (PD, no friction compensation: joint 1 sticks)
+    cannot hold the accuracy the torque loop had (supervisor.degraded_tracking, 2x its largest error while
+    running): the stop, if any, is that one, with its reason."""
+    if rec.state[-1] == "stopped":
+        states = [d[2] for d in rec.detections]
+        assert states[:2] == ["degraded", "stopped"] and rec.detections[1][1] == "tracking", rec.detections
+
+
 def onset_index(steps) -> int:
     return next(k for k, s in enumerate(steps) if s.active)
 
 
 @pytest.fixture(scope="module")
 def fault_free():
-    rec, _, T, _ = run([], ONSET + 1.0 + AFTER, {"supervisor.tracking_limit": TRACKING})
+    rec, _, T, _ = run([], ONSET + 1.0 + AFTER)
     assert not rec.detections, f"no false stop: {rec.detections}"
     return rec
 
@@ -147,7 +156,8 @@ def test_edge_faults_are_detected_within_3_periods_and_end_degraded(key):
           f"max at-limit run after {longest_at_limit(rec, limits, end):.3f} s, excursion "
           f"{math.degrees(excursion(rec)):.3f} deg")
     assert trigger == "estimate" and state == "degraded" and 0 <= latency <= 3
-    assert rec.state[-1] == "degraded", "latched: the fault never clears by itself"
+    assert rec.state[-1] in ("degraded", "stopped"), "latched: the fault never clears by itself"
+    assert_fallback_stop(rec)
     assert longest_at_limit(rec, limits, end) <= 0.2
     assert excursion(rec) <= EXCURSION
 
@@ -163,7 +173,7 @@ PLAUSIBLE = {
 def test_plausible_faults_never_latch_a_limit_cycle(key, fault_free):
     fault = {**PLAUSIBLE[key], "onset": ONSET}
     end = ONSET + fault["duration"]
-    rec, steps, T, limits = run([fault], end + AFTER, {"supervisor.tracking_limit": TRACKING})
+    rec, steps, T, limits = run([fault], end + AFTER)  # the default configuration
     t = rec.t - rec.t[0]
     late = t >= end + 2.0
     rms = float(np.sqrt(np.mean(rec.error[late, 0] ** 2)))
@@ -174,6 +184,8 @@ def test_plausible_faults_never_latch_a_limit_cycle(key, fault_free):
           f"max at-limit run after {longest_at_limit(rec, limits, end):.3f} s, excursion "
           f"{math.degrees(excursion(rec)):.3f} deg")
     assert rms <= 2 * rms0 or (final == "stopped" and rec.detections)
+    stopped = np.flatnonzero(rec.state == "stopped")
+    assert final != "stopped" or t[stopped[0]] <= end + 2.0, "stopped within 2 s after the fault ends"
     assert longest_at_limit(rec, limits, end) <= 0.2
     assert excursion(rec) <= EXCURSION
 
@@ -193,7 +205,8 @@ def test_a_limit_cycle_at_the_effort_limit_is_caught_within_half_a_second():
           f"{longest_at_limit(rec, limits, t_det - rec.t[0]):.3f} s, excursion {math.degrees(excursion(rec)):.3f} deg")
     assert first >= ONSET and trigger == "saturation" and state == "degraded"
     assert t_det - rec.t[0] - first <= 0.5
-    assert rec.state[-1] == "degraded" and longest_at_limit(rec, limits, t_det - rec.t[0]) <= 0.2
+    assert rec.state[-1] in ("degraded", "stopped") and longest_at_limit(rec, limits, t_det - rec.t[0]) <= 0.2
+    assert_fallback_stop(rec)
     assert excursion(rec) <= EXCURSION_CYCLE
 
 
@@ -207,7 +220,9 @@ def test_an_out_of_range_wrench_is_detected_within_3_periods():
     latency = int(round((t_det - rec.t[onset_index(steps)]) / T))
     print(f"\nout_of_range: detected {latency} periods after onset ({trigger} -> {state}), final {rec.state[-1]}, "
           f"excursion {math.degrees(excursion(rec)):.3f} deg")
-    assert trigger == "estimate" and state == "degraded" and 0 <= latency <= 3 and rec.state[-1] == "degraded"
+    assert trigger == "estimate" and state == "degraded" and 0 <= latency <= 3
+    assert rec.state[-1] in ("degraded", "stopped")
+    assert_fallback_stop(rec)
     assert longest_at_limit(rec, limits, end) <= 0.2
     assert excursion(rec) <= EXCURSION
 

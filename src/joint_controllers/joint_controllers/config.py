@@ -120,6 +120,9 @@ def supervisor_params() -> list[Param]:
               "it is", 0.0, 60.0, unit="s"),
         Param("supervisor.zero_after", d.zero_after, "stop_mode zero: time held before the effort ramps to zero",
               0.0, 3600.0, unit="s"),
+        Param("supervisor.degraded_tracking", d.degraded_tracking, "degraded: a torque-loop joint whose "
+              "|desired - measured| passes this many times the largest it had while running stops the loop (the "
+              "fallback law cannot hold the accuracy the loop had); 0 = off", 0.0, 1e6),
         Param("supervisor.rearm_window", d.rearm_window, "a degraded loop re-arms itself after this long with "
               "every estimate valid and no joint saturated; 0 = only by ~/rearm (a stop always needs ~/rearm)",
               0.0, 3600.0, unit="s"),
@@ -145,7 +148,8 @@ def supervisor_config(values: dict, period: float | None = None) -> sv.Superviso
         stop_mode=values["supervisor.stop_mode"],
         transfer_time=float(values["supervisor.transfer_time"]),
         transfer_filter=float(values["supervisor.transfer_filter"]), zero_after=float(values["supervisor.zero_after"]),
-        rearm_window=float(values["supervisor.rearm_window"]))
+        rearm_window=float(values["supervisor.rearm_window"]),
+        degraded_tracking=float(values["supervisor.degraded_tracking"]))
 
 
 def supervisor(values: dict, model, period: float | None = None) -> sv.Supervisor:

@@ -118,6 +118,8 @@ TRIGGERS = ("estimate", "stale_sample", "saturation", "tracking", "joint_limit",
 #: the actuator driver's safety states (arm_sim's ``safety_state``, a hardware bridge's alike) in which the
 #: commands do not act: the safe effort (brakes) is applied whatever is commanded
 ACTUATORS_NOT_ACTING = ("refusing", "stopped")
+#: rad, the least bound of the degraded_tracking check (a loop that tracked to the encoder's resolution)
+DEGRADED_TRACKING_MIN = 1e-4
 
 
 @dataclass(frozen=True)
@@ -148,6 +150,7 @@ class SupervisorConfig:
     transfer_filter: float = 0.25  # s, time constant of the low-pass of the torque integral that is transferred
     zero_after: float = 0.5  # s, stop_mode zero: held this long before the effort ramps to zero
     rearm_window: float = 0.0  # s of plausible inputs that re-arm a degraded loop; 0 = ~/rearm only
+    degraded_tracking: float = 2.0  # degraded: a torque-loop joint's |θ_d − θ| above this x its largest while running
 
     def __post_init__(self):
         for key in ("on_estimate", "on_saturation", "on_stale_sample", "on_tracking", "on_joint_limit", "on_actuator"):
@@ -163,7 +166,7 @@ class SupervisorConfig:
         if not 0.0 < self.saturation_fraction <= 1.0:
             raise ValueError(f"supervisor.saturation_fraction = {self.saturation_fraction} must be in (0, 1]")
         for key in ("max_sample_age", "saturation_time", "transfer_time", "transfer_filter", "zero_after",
-                    "rearm_window"):
+                    "rearm_window", "degraded_tracking"):
             v = getattr(self, key)
             if math.isnan(v) or v < 0:
                 raise ValueError(f"supervisor.{key} = {v} s must be >= 0")
@@ -212,8 +215,11 @@ class Supervisor:
 
     def __init__(self, config: SupervisorConfig, names=(), lower=None, upper=None):
         self.config = config
+        #: per joint, whether the degraded_tracking check watches it (set by SupervisedArm: the torque-law joints,
+        #: the ones whose law the degraded state changes); None = none
         self.names = list(names)
         n = len(self.names)
+        self.watch: np.ndarray | None = None
         self.lower = np.full(n, -np.inf) if lower is None else np.asarray(lower, float)
         self.upper = np.full(n, np.inf) if upper is None else np.asarray(upper, float)
         self.reset()
@@ -231,6 +237,7 @@ class Supervisor:
         self.detections: list[tuple[float, str, str]] = []  # (t, trigger, state entered), every transition
         #: start-up (a new run, a re-arm): no usable estimate has come yet (module docstring, "Start-up")
         self.waiting = True
+        self._emax: np.ndarray | None = None  # per joint, the largest |θ_d − θ| while running (degraded_tracking)
 
     # ------------------------------------------------------------ transitions
     @property
@@ -372,6 +379,7 @@ class Supervisor:
             i = int(np.flatnonzero(bad)[0])
             self._fault(t, "tracking", c.on_tracking, f"{self._name(i)} tracking error {err[i]:.3g} rad > "
                         f"{lim[i]:g} rad")
+        self._degraded_tracking(t, err)
         if self.state == DEGRADED and c.rearm_window > 0:
             if np.any(sat):
                 self._plausible_since = None
@@ -383,6 +391,32 @@ class Supervisor:
                                                f"inputs (was: {was.reason})", "", t, 0)
                 self.detections.append((t, "rearm_window", RUNNING))
         return self.status
+
+    def _degraded_tracking(self, t: float, err: np.ndarray) -> None:
+        """The ``tracking`` trigger's bound derived per controller: on the fallback law a watched joint whose
+        error passes ``degraded_tracking`` x the largest it had while running, up to ``saturation_time`` s
+        before (at least DEGRADED_TRACKING_MIN),
+        stops the loop: the fallback cannot hold the accuracy the loop had (module docstring)."""
+        c = self.config
+        window = max(1, int(round(c.saturation_time / c.period)))
+        if self._emax is None or self._emax.shape != err.shape:
+            self._emax = np.zeros_like(err)
+            self._recent: list[np.ndarray] = []
+        if self.state == RUNNING:
+            # the largest error of the samples older than saturation_time: a fault caught within that long of
+            # its onset has not raised the bound it is then held to
+            self._recent.append(np.where(np.isfinite(err), err, 0.0))
+            if len(self._recent) > window:
+                np.maximum(self._emax, self._recent.pop(0), out=self._emax)
+            return
+        if self.state != DEGRADED or c.degraded_tracking <= 0 or self.watch is None:
+            return
+        bound = np.maximum(c.degraded_tracking * self._emax, DEGRADED_TRACKING_MIN)
+        bad = np.asarray(self.watch, bool) & (err > bound)
+        if np.any(bad):
+            i = int(np.flatnonzero(bad)[0])
+            self._fault(t, "tracking", "stop", f"{self._name(i)} tracking error {err[i]:.3g} rad on the fallback "
+                        f"law > {c.degraded_tracking:g} x its largest while running ({self._emax[i]:.3g} rad)")
 
     def _name(self, i: int) -> str:
         return self.names[i] if i < len(self.names) else f"joint {i}"
@@ -419,6 +453,7 @@ class SupervisedArm:
     def __init__(self, controller: ArmController, supervisor: Supervisor):
         self.controller = controller
         self.supervisor = supervisor
+        supervisor.watch = np.array(controller.needs_estimate, dtype=bool)
         self._off: _Off | None = None
         self._last_state = supervisor.state
         self._slow: np.ndarray | None = None  # the torque integrals' low-pass (transfer_filter), while running
