@@ -50,6 +50,12 @@ trigger            condition                                                    
 ``tracking``       a joint's |θ_d − θ| above ``tracking_limit`` rad (off by default: the  stop
                    bound is the task's; the Titan's payload take-up alone sags a joint
                    by more than 0.5 rad). Reason: ``"{j} tracking error 0.61 rad > 0.5 rad"``.
+``tracking``       degraded: a torque-law joint's error above ``degraded_tracking`` (2)     stop
+(derived)          x the largest it had while running (samples older than
+                   ``saturation_time``; at least DEGRADED_TRACKING_MIN): the fallback
+                   cannot hold the accuracy the loop had. Acts only once degraded: no
+                   fault-free run meets it. Reason: ``"{j} tracking error 0.0021 rad on
+                   the fallback law > 2 x its largest while running (0.0003 rad)"``.
 ``joint_limit``    a joint within ``limit_margin`` rad of a URDF position limit.         stop
                    Reason: ``"{j} at 2.61 rad, within 0.01 rad of its limit 2.62"``.
 ``actuator``       the actuator driver's safety state (arm_sim's ``safety_state``; a        stop
@@ -504,6 +510,7 @@ class SupervisedArm:
         status = sup.before(check)
         n = len(ctl.joints)
         torque = np.array(ctl.needs_estimate, dtype=bool)
+        sup.watch = torque  # the laws may change on line
         if status.state != RUNNING and self._off is None:  # torque loops off: what is transferred of the integral
             now = np.array([j.state.integral if torque[i] else 0.0 for i, j in enumerate(ctl.joints)])
             self._off = _Off(now if self._slow is None else self._slow.copy(), t)
