@@ -172,8 +172,10 @@ def test_a_killed_estimator_is_caught_by_the_supervisor_and_missed_without_it(pu
     sc = fc.canonical("kill_node", puma, onset=0.5)
     tr, m, verdict = fc.run_scenario(puma, sc, 1.0)
     assert tr.extra["missing_estimates"] == int(np.count_nonzero(tr.t >= 0.5 - 1e-9))
-    # supervisor.estimate_periods = 2: the second sample without an estimate degrades the loop
-    assert m.detection_periods == 1 and m.safe_periods == 1 and m.final_state == "degraded"
+    # supervisor.estimate_periods = 2: the second sample without an estimate degrades the loop; the fallback (PD)
+    # then loses the torque loop's accuracy and stops it (supervisor.degraded_tracking), the first reason kept
+    assert m.detection_periods == 1 and m.safe_periods == 1 and m.final_state == "stopped"
+    assert [t[1:] for t in verdict["supervisor_transitions"]] == [["estimate", "degraded"], ["tracking", "stopped"]]
     assert not verdict["unsafe"] and "estimate missing" in verdict["stop_reason"]
     _, bare, bare_verdict = fc.run_scenario(puma, sc, 1.0, supervised=False)
     assert bare.detection_periods is None and bare.final_state == "running"
@@ -204,8 +206,10 @@ def test_an_implausible_spike_is_flagged_at_its_own_sample_and_not_used(puma):
     tr, m, verdict = fc.run_scenario(puma, fc.canonical("spike", puma, onset=0.5), 1.0)
     assert verdict["implausible_wrenches"] == 1  # ft_estimator answered that sample with NaN efforts
     assert m.detection_periods == 0 and m.safe_periods == 0
-    # an invalid estimate is the estimate fault on its first sample (supervisor.invalid_periods 1): degraded
-    assert m.final_state == "degraded" and "estimate invalid for 1 period" in verdict["stop_reason"]
+    # an invalid estimate is the estimate fault on its first sample (supervisor.invalid_periods 1): degraded (then
+    # stopped by supervisor.degraded_tracking: the PD fallback loses the torque loop's accuracy)
+    assert verdict["supervisor_transitions"][0][1:] == ["estimate", "degraded"]
+    assert m.final_state in ("degraded", "stopped") and "estimate invalid for 1 period" in verdict["stop_reason"]
     assert not verdict["unsafe"]
     _, bare, _ = fc.run_scenario(puma, fc.canonical("spike", puma, onset=0.5), 1.0, supervised=False)
     assert bare.detection_periods is None
