@@ -3,8 +3,9 @@ torque controller) over DDS with the fault_injector between arm_sim and ft_estim
 offset of config/faults/offset_mz.yaml (moved to 0.5-1.0 s), sends exactly the commands of its offline twin
 with the same pure injector between the simulator and the loop (experiments.fault_campaign.FaultySim).
 
-The fault drives the loop into its limit cycle at the effort limit, where any lost, repeated, reordered or
-wall-clock-timed sample would show at once: the commands are compared bit for bit, every one of them."""
+The fault makes the supervisor switch the loop twice (degraded at the offset's step, which ft_estimator's
+plausibility rejects; stopped on the fallback's error), where any lost, repeated, reordered or wall-clock-timed
+sample would show at once: the commands are compared bit for bit, every one of them."""
 import tempfile
 from pathlib import Path
 
@@ -61,7 +62,7 @@ def _twin(plan, scenario: Path, steps: int) -> np.ndarray:
                    plausibility=Plausibility(model, plausibility_config(defaults)))
     print(f"\ntwin: the supervisor's transitions {rec.detections}")
     assert not any(s.dropped for s in sim.steps) and any(s.active for s in sim.steps)
-    return rec.command, rec.saturated
+    return rec.command, rec.detections
 
 
 def test_lockstep_dds_run_with_the_injector_equals_its_twin(tmp_path, domain):
@@ -98,8 +99,11 @@ def test_lockstep_dds_run_with_the_injector_equals_its_twin(tmp_path, domain):
         finally:
             probe.close()
     dds = np.array(commands[:steps])
-    offline, saturated = _twin(plan, scenario, steps)
-    assert saturated[int(ONSET / period):].any(), "the fault should drive the loop to its effort limit"
+    offline, detections = _twin(plan, scenario, steps)
+    # the fault acts: ft_estimator rejects the offset's step, the loop degrades there and stops on its fallback's
+    # error (supervisor.degraded_tracking): the comparison covers both switches
+    assert [d[1:] for d in detections] == [("estimate", "degraded"), ("tracking", "stopped")], detections
+    assert detections[0][0] >= ONSET
     differ = np.flatnonzero(np.any(dds != offline, axis=1))
     assert differ.size == 0, (f"{differ.size} of {steps} commands differ, the first at sample {differ[0]}: "
                               f"DDS {dds[differ[0]]} vs twin {offline[differ[0]]}")
