@@ -15,7 +15,7 @@ G = Gains(kp=100.0, kd=10.0, k_int=20.0)
 
 def arm(law="torque", limit=50.0, **cfg):
     ctl = ArmController([JointConfig(law=law, gains=G, period=T, effort_limit=limit, name="j1")])
-    cfg = {"tracking_limit": math.inf, "limit_margin": 0.0, **cfg}
+    cfg = {"tracking_limit": math.inf, "limit_margin": 0.0, "degraded_tracking": 0.0, **cfg}
     sup = Supervisor(SupervisorConfig(period=T, **cfg), ["j1"], [-1.0], [1.0])
     return SupervisedArm(ctl, sup)
 
@@ -27,8 +27,8 @@ def step(a, k, est=EST_OK, q=0.0, qd=0.0, tau=0.0, age=0.0):
 def test_estimate_fault_after_estimate_periods_consecutive_samples_then_latched():
     a = arm(estimate_periods=2)
     step(a, 0)
-    _, s = step(a, 1, EST_INVALID)
-    assert s.state == RUNNING  # one bad sample: integral held, no fault yet
+    _, s = step(a, 1, EST_MISSING)
+    assert s.state == RUNNING  # one missing sample: integral held, no fault yet
     _, s = step(a, 2, EST_MISSING)
     assert s.state == DEGRADED and s.trigger == "estimate" and s.level == 2
     assert "estimate missing for 2 periods (since t = 0.010 s)" in s.reason and s.since == pytest.approx(0.02)
@@ -39,8 +39,48 @@ def test_estimate_fault_after_estimate_periods_consecutive_samples_then_latched(
     assert ok and a.supervisor.state == RUNNING and "re-armed by ~/rearm" in a.supervisor.status.reason
 
 
+def test_one_invalid_estimate_is_the_estimate_fault_by_default():
+    """An invalid estimate (an implausible wrench) is the fault on its first sample (invalid_periods 1): the
+    +50 N·m offset step is rejected on its first sample and accepted from the next on (the rate check compares
+    with the last plausible sample), so waiting for a second one let the loop act on the offset."""
+    a = arm(estimate_periods=2)
+    step(a, 0)
+    _, s = step(a, 1, EST_INVALID)
+    assert s.state == DEGRADED and "estimate invalid for 1 period (since t = 0.010 s)" in s.reason
+    a = arm(estimate_periods=2, invalid_periods=2)
+    step(a, 0)
+    _, s = step(a, 1, EST_INVALID)
+    assert s.state == RUNNING
+    _, s = step(a, 2, EST_INVALID)
+    assert s.state == DEGRADED and "estimate invalid for 2 periods" in s.reason
+
+
+def test_the_transferred_integral_is_its_slow_part():
+    """transfer_filter: a steady integral is transferred whole (the command continuous); what a fault drove into
+    it within the last samples before the switch only by its low-pass share."""
+    a = arm(transfer_time=0.05, estimate_periods=1, transfer_filter=0.05)
+    a.controller.joints[0].state.integral = 7.0  # e.g. friction compensation, steady for 4 s
+    for k in range(400):
+        outs, _ = step(a, k, qd=0.1, tau=10.0)  # tau_des = 100·0.1 = tau_est: the integral stays
+    before = outs[0].command
+    assert outs[0].integral == pytest.approx(7.0)
+    outs, s = step(a, 400, EST_INVALID, qd=0.1)
+    assert s.state == DEGRADED and outs[0].command == pytest.approx(before)  # no bump: 10 + 7
+    b = arm(transfer_time=0.05, estimate_periods=1, transfer_filter=0.05)
+    for k in range(200):  # the integral steady at 0
+        outs, _ = step(b, k, qd=0.1, tau=10.0)
+    for k in range(200, 203):  # a fault drives it by T·20·(10 - (-40)) = 10 N·m per sample
+        outs, _ = step(b, k, qd=0.1, tau=-40.0)
+    assert outs[0].integral == pytest.approx(30.0)
+    outs, _ = step(b, 203, EST_INVALID, qd=0.1)
+    alpha, slow = 1 - math.exp(-T / 0.05), 0.0
+    for x in (10.0, 20.0, 30.0):  # the low-pass of the integral's samples
+        slow += alpha * (x - slow)
+    assert outs[0].command == pytest.approx(10.0 + slow) and slow < 12.0  # not the 30 N·m the fault made
+
+
 def test_degrade_drops_the_torque_loop_without_a_bump_and_ramps_the_integral_to_zero():
-    a = arm(transfer_time=0.05, estimate_periods=1)
+    a = arm(transfer_time=0.05, estimate_periods=1, transfer_filter=0.0)
     for k in range(10):  # tau_des = 100·0.1 = 10, tau_est 0: the integral grows by 20·T·10 = 2 per sample
         outs, _ = step(a, k, qd=0.1)
     i0 = outs[0].integral
@@ -142,6 +182,51 @@ def test_fallback_laws_and_config_errors():
         SupervisorConfig(tracking_limit=-1.0)
     with pytest.raises(ValueError, match="max_sample_age"):
         SupervisorConfig(max_sample_age=math.nan)
+
+
+def test_actuators_not_acting_stop_the_loop_and_freeze_its_integrators():
+    """The driver's safety state refusing / stopped (arm_sim's brakes on): the loop stops with the reason; the
+    torque integral no longer grows although the arm (braked) never reaches the desired position."""
+    a = arm(transfer_time=0.02, estimate_periods=1)
+    for k in range(5):
+        outs, _ = step(a, k, qd=0.1)  # integral grows 2 N·m per sample
+    sup = a.supervisor
+    assert not sup.actuators(0.05, "waiting") and not sup.actuators(0.05, "running") and sup.state == RUNNING
+    assert sup.actuators(0.05, "refusing", "2 publishers on effort_command")
+    assert sup.state == STOPPED and sup.status.trigger == "actuator"
+    assert sup.status.reason == "actuators not acting: driver refusing (2 publishers on effort_command)"
+    for k in range(5, 100):  # braked: q stays 0, the desired 0.1 rad
+        outs, s = step(a, k, qd=0.1)
+    assert s.state == STOPPED and a.controller.joints[0].state.integral == 0.0
+    assert outs[0].command == pytest.approx(0.0) and outs[0].integral == 0.0  # held where it stopped, ramp over
+    b = arm(on_actuator="off")
+    assert not b.supervisor.actuators(0.0, "stopped") and b.supervisor.state == RUNNING
+
+
+def test_a_degraded_loop_that_loses_its_accuracy_stops_on_the_bound_derived_from_its_running_error():
+    """degraded_tracking: a torque-law joint whose error on the fallback law passes 2x the largest it had while
+    running (samples older than saturation_time) stops the loop with the reason; running, no bound applies."""
+    a = arm(estimate_periods=1, saturation_time=0.05, degraded_tracking=2.0)  # 5 samples of delay
+    for k in range(20):  # running, error up to 0.01 rad (a large error running is no fault: no bound)
+        _, s = step(a, k, q=0.0, qd=0.01 if k < 10 else 0.002)
+    for k in range(20, 25):  # the fault's first samples raise no bound: 0.3 rad within saturation_time
+        _, s = step(a, k, q=0.0, qd=0.3)
+    assert s.state == RUNNING
+    _, s = step(a, 25, EST_INVALID, q=0.0, qd=0.015)
+    assert s.state == DEGRADED  # 0.015 <= 2 x 0.01
+    _, s = step(a, 26, EST_OK, q=0.0, qd=0.021)
+    assert s.state == STOPPED and s.trigger == "tracking"
+    assert "j1 tracking error 0.021 rad on the fallback law > 2 x its largest while running (0.01 rad)" in s.reason
+    b = arm(estimate_periods=1, degraded_tracking=0.0)
+    step(b, 0)
+    _, s = step(b, 1, EST_INVALID, qd=0.5)
+    _, s = step(b, 2, EST_OK, qd=0.5)
+    assert s.state == DEGRADED  # off
+    c = arm(law="pd", estimate_periods=1, degraded_tracking=2.0)  # no torque law: the fallback is the law itself, not watched
+    step(c, 0)
+    c.supervisor.fault(0.01, "force", "degrade", "test")
+    _, s = step(c, 2, qd=0.5)
+    assert s.state == DEGRADED
 
 
 def test_same_inputs_same_outputs():

@@ -30,7 +30,9 @@ supervisor"): an estimate whose efforts are NaN (ft_estimator's mark of an impla
 invalid input for its stamp, answered (the force law not stepped on it), not dropped; a sample
 answered without its wrench or estimate (timeout) counts as missing. Once the force task is off
 (degraded / stopped: the task joint held) samples no longer wait for their inputs; a sample older than
-``supervisor.max_sample_age`` (realtime) is never commanded. ``~/emergency_stop`` and ``~/rearm``
+``supervisor.max_sample_age`` (realtime) is never commanded. The actuator driver's ``safety_state`` (arm_sim's topic; a hardware
+bridge publishes the same) ``refusing`` or ``stopped`` stops the task (trigger ``actuator``): the commands do
+not act, the brakes hold the arm. ``~/emergency_stop`` and ``~/rearm``
 (std_srvs/Trigger; a re-arm starts the force task again with a new tare), the state on
 ``~/safety_state`` (diagnostic_msgs/DiagnosticStatus, transient local; values state, reason, since,
 trigger, faults, stop_mode, as joint_controller's) and in the diagnostics at ERROR until reset.
@@ -134,6 +136,11 @@ class ForceControllerNode(Node):
             depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.create_service(Trigger, "~/emergency_stop", self._srv_emergency_stop)
         self.create_service(Trigger, "~/rearm", self._srv_rearm)
+        # the actuator driver's safety state (arm_sim's, a hardware bridge's): refusing / stopped = the commands
+        # do not act; transient local: the current state at once
+        self.driver_state = ""
+        self.create_subscription(DiagnosticStatus, "safety_state", self._on_driver_state, QoSProfile(
+            depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.create_subscription(JointState, JOINT_STATES, self._on_joint_states, qos)
         self.create_subscription(WrenchStamped, WRENCH, self._on_wrench, qos)
         self.create_subscription(JointState, ESTIMATE, self._on_estimate, qos)
@@ -232,6 +239,17 @@ class ForceControllerNode(Node):
             self._answer(a)
         self._release()
 
+    def _on_driver_state(self, msg: DiagnosticStatus) -> None:
+        values = {kv.key: kv.value for kv in msg.values}
+        self.driver_state = values.get("state", "")
+        try:
+            since = float(values.get("since", ""))
+        except ValueError:
+            since = self._now()
+        if self.guard.actuators(since, self.driver_state, msg.message):
+            self._safety_changed()
+            self._release()
+
     @property
     def guard(self) -> Supervisor:
         """The running session's supervisor (or the idle one)."""
@@ -277,6 +295,11 @@ class ForceControllerNode(Node):
         if limit > 0 and age > limit:  # never command a stale sample: stop, answer the fresh ones
             self.stale_skipped += 1
             self.guard.stale(stamp * 1e-9, age)
+            return
+        if self.guard.waiting and a.missing and age > 0:
+            # start-up: no effort from a sample without its inputs while newer ones have come (the supervisor's
+            # waiting state); lockstep's first sample (nothing newer) is answered, the arm waits for it at rest
+            self.stale_skipped += 1
             return
         inputs = EST_MISSING if a.missing else EST_OK
         if ESTIMATE in a.inputs and not np.all(np.isfinite(a.inputs[ESTIMATE][self.joint])):
@@ -332,20 +355,22 @@ class ForceControllerNode(Node):
             return
         g.changed = False
         st = g.status
+        state, reason = g.published
         if st.state == RUNNING:
-            self.get_logger().info(f"safety: {st.state}: {st.reason}")
+            self.get_logger().info(f"safety: {state}: {reason}")
         else:
-            self.get_logger().error(f"safety: {st.state}: {st.reason}")
+            self.get_logger().error(f"safety: {state}: {reason}")
         self.pub_safety.publish(self._safety_status())
         self._publish_diagnostics()
 
     def _safety_status(self) -> DiagnosticStatus:
         g = self.guard
         st = g.status
+        state, reason = g.published
         return DiagnosticStatus(
-            level=bytes([st.level]), name=self.get_fully_qualified_name(), message=st.reason,
+            level=bytes([st.level]), name=self.get_fully_qualified_name(), message=reason,
             hardware_id=self.params["robot"],
-            values=[KeyValue(key="state", value=st.state), KeyValue(key="reason", value=st.reason),
+            values=[KeyValue(key="state", value=state), KeyValue(key="reason", value=reason),
                     KeyValue(key="since", value=f"{st.since:.6f}"), KeyValue(key="trigger", value=st.trigger),
                     KeyValue(key="faults", value=str(st.faults)), KeyValue(key="stop_mode", value=g.config.stop_mode)])
 
@@ -363,6 +388,7 @@ class ForceControllerNode(Node):
         response.success, response.message = g.rearm(self._now())
         if response.success and self.session is not None:  # a new force task: tare again
             self.session = None
+            self.idle_guard.waiting = False  # a re-arm is no start-up
             self.stop_reason = ""
             response.message += "; the force task starts again with a new tare"
         self.pub_safety.publish(self._safety_status())

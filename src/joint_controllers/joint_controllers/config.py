@@ -88,6 +88,9 @@ def supervisor_params() -> list[Param]:
               "works either way)"),
         Param("supervisor.estimate_periods", d.estimate_periods, "consecutive samples whose torque estimate is "
               "missing or invalid (every effort NaN) before the estimate fault", 1, 1000),
+        Param("supervisor.invalid_periods", d.invalid_periods, "of those, invalid ones (ft_estimator's mark of an "
+              "implausible wrench: a reading the arm cannot produce, never a transport hiccup) that make the "
+              "estimate fault", 1, 1000),
         Param("supervisor.max_sample_age", d.max_sample_age, "a sample older than this (the newest sample's stamp "
               "minus its own: realtime mode) is never commanded and stops the loop; 0 = off", 0.0, 3600.0,
               unit="s"),
@@ -105,13 +108,22 @@ def supervisor_params() -> list[Param]:
         Param("supervisor.on_stale_sample", d.on_stale_sample, f"stale-sample fault {react}", choices=sv.REACTIONS),
         Param("supervisor.on_tracking", d.on_tracking, f"tracking fault {react}", choices=sv.REACTIONS),
         Param("supervisor.on_joint_limit", d.on_joint_limit, f"joint-limit fault {react}", choices=sv.REACTIONS),
+        Param("supervisor.on_actuator", d.on_actuator, "actuator fault (the driver's safety_state refusing or "
+              f"stopped: the commands do not act) {react}", choices=sv.REACTIONS),
         Param("supervisor.stop_mode", d.stop_mode, "stopped: hold = hold the position on the fallback law (IEC "
               "60204-1 category 2); zero = hold for zero_after, then ramp the effort to zero (category 1, for "
               "an arm whose brakes take over)", choices=sv.STOP_MODES),
         Param("supervisor.transfer_time", d.transfer_time, "the torque integral (and a zero stop's effort) ramps "
               "linearly to zero over this, so switching the loop off makes no bump", 0.0, 60.0, unit="s"),
+        Param("supervisor.transfer_filter", d.transfer_filter, "time constant of the low-pass of the torque "
+              "integral whose value is transferred (ramped) at the switch: the integral's slow part (friction, "
+              "model error) without what a fault drove into it just before it was caught; 0 = the integral as "
+              "it is", 0.0, 60.0, unit="s"),
         Param("supervisor.zero_after", d.zero_after, "stop_mode zero: time held before the effort ramps to zero",
               0.0, 3600.0, unit="s"),
+        Param("supervisor.degraded_tracking", d.degraded_tracking, "degraded: a torque-loop joint whose "
+              "|desired - measured| passes this many times the largest it had while running stops the loop (the "
+              "fallback law cannot hold the accuracy the loop had); 0 = off", 0.0, 1e6),
         Param("supervisor.rearm_window", d.rearm_window, "a degraded loop re-arms itself after this long with "
               "every estimate valid and no joint saturated; 0 = only by ~/rearm (a stop always needs ~/rearm)",
               0.0, 3600.0, unit="s"),
@@ -125,6 +137,7 @@ def supervisor_config(values: dict, period: float | None = None) -> sv.Superviso
         enabled=bool(values["supervisor.enabled"]),
         period=float(values["control_period"] if period is None else period),
         estimate_periods=int(values["supervisor.estimate_periods"]),
+        invalid_periods=int(values["supervisor.invalid_periods"]),
         max_sample_age=float(values["supervisor.max_sample_age"]),
         saturation_time=float(values["supervisor.saturation_time"]),
         saturation_fraction=float(values["supervisor.saturation_fraction"]),
@@ -132,9 +145,12 @@ def supervisor_config(values: dict, period: float | None = None) -> sv.Superviso
         limit_margin=float(values["supervisor.limit_margin"]),
         on_estimate=values["supervisor.on_estimate"], on_saturation=values["supervisor.on_saturation"],
         on_stale_sample=values["supervisor.on_stale_sample"], on_tracking=values["supervisor.on_tracking"],
-        on_joint_limit=values["supervisor.on_joint_limit"], stop_mode=values["supervisor.stop_mode"],
-        transfer_time=float(values["supervisor.transfer_time"]), zero_after=float(values["supervisor.zero_after"]),
-        rearm_window=float(values["supervisor.rearm_window"]))
+        on_joint_limit=values["supervisor.on_joint_limit"], on_actuator=values["supervisor.on_actuator"],
+        stop_mode=values["supervisor.stop_mode"],
+        transfer_time=float(values["supervisor.transfer_time"]),
+        transfer_filter=float(values["supervisor.transfer_filter"]), zero_after=float(values["supervisor.zero_after"]),
+        rearm_window=float(values["supervisor.rearm_window"]),
+        degraded_tracking=float(values["supervisor.degraded_tracking"]))
 
 
 def supervisor(values: dict, model, period: float | None = None) -> sv.Supervisor:

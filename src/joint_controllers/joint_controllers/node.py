@@ -54,7 +54,12 @@ an *invalid* estimate for its stamp: the sample is answered (integral held, neve
 dropped. Once the torque loops are off (degraded, stopped) samples no longer wait for their estimate.
 A sample older than ``supervisor.max_sample_age`` (the newest joint_states stamp minus its own; only
 in realtime mode can it be > 0) is never commanded: it stops the loop, and the fresh samples after it
-are answered with the hold. Services ``~/emergency_stop`` and ``~/rearm`` (std_srvs/Trigger; after a
+are answered with the hold. Start-up is the supervisor's ``waiting`` state (published as such): until the first
+sample with a usable estimate, a stale sample or one without its estimate is no fault and is never
+commanded (lockstep's first sample excepted, nothing newer having come: the arm waits for it at rest). The actuator driver's state is read from ``safety_state`` (arm_sim's topic, the contract of a hardware
+bridge: diagnostic_msgs/DiagnosticStatus, transient local, value ``state``): ``refusing`` or ``stopped`` means
+the commands do not act (the brakes hold the arm), so the loop stops (trigger ``actuator``, reaction
+``supervisor.on_actuator``) rather than wind its integrators up against the brakes. Services ``~/emergency_stop`` and ``~/rearm`` (std_srvs/Trigger; after a
 re-arm the laws and the trajectory restart from where the arm is, as after a time-source restart).
 The state is on ``~/safety_state`` (diagnostic_msgs/DiagnosticStatus, reliable, transient local, so a
 late subscriber gets the current state; node-private so it never clashes with arm_sim's
@@ -113,6 +118,7 @@ class JointControllerNode(Node):
         self.arm = SupervisedArm(self.controller, supervisor(self.params.values, self.model))
         self.newest_ns = None  # the newest joint_states stamp received (the age of a sample is from it)
         self.stale_skipped = 0  # samples never commanded: older than supervisor.max_sample_age
+        self.startup_skipped = 0  # samples never commanded: start-up, without their estimate, newer ones there
         self.spec = trajectory_spec(self.params.values)
         self.trajectory = None
         self.last_sp = None  # the last setpoint used
@@ -139,6 +145,11 @@ class JointControllerNode(Node):
         self.create_service(Trigger, "~/rearm", self._srv_rearm)
         self.create_subscription(JointState, "joint_states", self._on_joint_states, qos)
         self.create_subscription(JointState, ESTIMATE, self._on_estimate, qos)
+        # the actuator driver's safety state (arm_sim's, a hardware bridge's): its commands do not act while it
+        # refuses or is stopped (README "Actuator safety"); transient local: the current state at once
+        self.driver_state = ""
+        self.create_subscription(DiagnosticStatus, "safety_state", self._on_driver_state, QoSProfile(
+            depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.create_subscription(JointState, "joint_setpoint", self._on_setpoint,
                                  QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.create_timer(1.0, self._publish_diagnostics)
@@ -271,6 +282,17 @@ class JointControllerNode(Node):
         """Answer the samples that no longer wait (the torque loops went off: no estimate needed)."""
         self._answer_all(self.lockstep.require(self._needs()))
 
+    def _on_driver_state(self, msg: DiagnosticStatus) -> None:
+        values = {kv.key: kv.value for kv in msg.values}
+        self.driver_state = values.get("state", "")
+        try:
+            since = float(values.get("since", ""))
+        except ValueError:
+            since = self._now()
+        if self.arm.supervisor.actuators(since, self.driver_state, msg.message):
+            self._safety_changed()
+            self._release()
+
     def _on_setpoint(self, msg: JointState) -> None:
         if self.spec.type != "setpoint":
             self._warn(f"ignored joint_setpoint: trajectory.type is '{self.spec.type}' (set "
@@ -341,6 +363,11 @@ class JointControllerNode(Node):
             self.arm.supervisor.stale(stamp * 1e-9, age)
             self._safety_changed()
             return
+        if self.arm.supervisor.waiting and est is None and age > 0 and self.arm.needs_estimate:
+            # start-up: no effort from a sample without its estimate while newer ones have come (realtime, the
+            # estimator not discovered yet); lockstep's first sample (nothing newer) is answered, the arm waits
+            self.startup_skipped += 1
+            return
         if (self.params["trajectory.setpoint.wait"] and self.spec.type == "setpoint"
                 and (self.stream_ns is None or stamp > self.stream_ns)):
             self.awaiting[stamp] = (q, v, est, hold)  # answered once the setpoint stream reaches it
@@ -393,19 +420,21 @@ class JointControllerNode(Node):
             return
         sup.changed = False
         st = sup.status
+        state, reason = sup.published
         if st.state == RUNNING:
-            self.get_logger().info(f"safety: {st.state}: {st.reason}")
+            self.get_logger().info(f"safety: {state}: {reason}")
         else:
-            self.get_logger().error(f"safety: {st.state}: {st.reason}")
+            self.get_logger().error(f"safety: {state}: {reason}")
         self._publish_safety()
         self._publish_diagnostics()
 
     def _safety_status(self) -> DiagnosticStatus:
         st = self.arm.supervisor.status
+        state, reason = self.arm.supervisor.published
         return DiagnosticStatus(
-            level=bytes([st.level]), name=self.get_fully_qualified_name(), message=st.reason,
+            level=bytes([st.level]), name=self.get_fully_qualified_name(), message=reason,
             hardware_id=self.params["robot"],
-            values=[KeyValue(key="state", value=st.state), KeyValue(key="reason", value=st.reason),
+            values=[KeyValue(key="state", value=state), KeyValue(key="reason", value=reason),
                     KeyValue(key="since", value=f"{st.since:.6f}"), KeyValue(key="trigger", value=st.trigger),
                     KeyValue(key="faults", value=str(st.faults)),
                     KeyValue(key="stop_mode", value=self.arm.supervisor.config.stop_mode)])
@@ -460,6 +489,9 @@ class JointControllerNode(Node):
             status.message += f", {self.timeouts} samples answered without their estimate (timeout)"
         if self.stale_skipped:
             status.message += f", {self.stale_skipped} stale samples never commanded"
+        if self.startup_skipped:
+            status.message += (f", {self.startup_skipped} start-up samples never commanded (no estimate yet, "
+                               "newer samples there)")
         st = self.arm.supervisor.status
         if st.state != RUNNING:  # latched until ~/rearm
             status.level = DiagnosticStatus.ERROR
@@ -469,7 +501,9 @@ class JointControllerNode(Node):
                          KeyValue(key="last_stamp", value="" if self.last_stamp is None else f"{self.last_stamp * 1e-9:.6f}"),
                          KeyValue(key="laws", value=",".join(c.law for c in self.controller.configs)),
                          KeyValue(key="late_setpoints", value=str(self.late_setpoints)),
-                         KeyValue(key="safety_state", value=st.state), KeyValue(key="safety_reason", value=st.reason),
+                         KeyValue(key="driver_state", value=self.driver_state),
+                         KeyValue(key="safety_state", value=self.arm.supervisor.published[0]),
+                         KeyValue(key="safety_reason", value=self.arm.supervisor.published[1]),
                          KeyValue(key="safety_since", value=f"{st.since:.6f}")]
         self.pub_diag.publish(DiagnosticArray(status=[status]))
 

@@ -31,8 +31,12 @@ trigger            condition                                                    
                    node's ``estimate_timeout``; a dropped or re-stamped wrench) or
                    invalid (every effort NaN: ft_estimator's mark of an implausible
                    wrench; any non-finite value) for ``estimate_periods`` consecutive
-                   samples. Reason: ``"estimate missing for 2 periods (since t = ..)"``
-                   / ``"estimate invalid for ..."``.
+                   samples, or invalid on ``invalid_periods`` (1) of them: an
+                   implausible reading is the sensor's, never a transport hiccup, and
+                   the reading after it can pass the rate check with the fault in it
+                   (a +50 N·m offset step: only its first sample is rejected).
+                   Reason: ``"estimate missing for 2 periods (since t = ..)"``
+                   / ``"estimate invalid for 1 period ..."``.
 ``stale_sample``   the sample answered is older than ``max_sample_age`` s (realtime:      stop
                    newer samples have arrived while it waited). Reason:
                    ``"sample answered 0.213 s old > max_sample_age 0.1 s"``.
@@ -46,10 +50,29 @@ trigger            condition                                                    
 ``tracking``       a joint's |θ_d − θ| above ``tracking_limit`` rad (off by default: the  stop
                    bound is the task's; the Titan's payload take-up alone sags a joint
                    by more than 0.5 rad). Reason: ``"{j} tracking error 0.61 rad > 0.5 rad"``.
+``tracking``       degraded: a torque-law joint's error above ``degraded_tracking`` (2)     stop
+(derived)          x the largest it had while running (samples older than
+                   ``saturation_time``; at least DEGRADED_TRACKING_MIN): the fallback
+                   cannot hold the accuracy the loop had. Acts only once degraded: no
+                   fault-free run meets it. Reason: ``"{j} tracking error 0.0021 rad on
+                   the fallback law > 2 x its largest while running (0.0003 rad)"``.
 ``joint_limit``    a joint within ``limit_margin`` rad of a URDF position limit.         stop
                    Reason: ``"{j} at 2.61 rad, within 0.01 rad of its limit 2.62"``.
+``actuator``       the actuator driver's safety state (arm_sim's ``safety_state``; a        stop
+                   hardware bridge publishes the same) is ``refusing`` or ``stopped``: the
+                   commands do not act, the brakes hold the arm (:meth:`Supervisor.actuators`).
+                   Reason: ``"actuators not acting: driver refusing (..its reason..)"``.
 ``emergency_stop`` :meth:`Supervisor.emergency_stop` (the node's ``~/emergency_stop``).   stop
 =================  ==================================================================  ===========
+
+Start-up (``waiting``, published as the state ``waiting``, level OK): from a new run (not a re-arm) until
+the first sample answered with a usable estimate (or, with no torque law, the first sample). While
+waiting, a sample without its estimate is no fault (the estimator may not be discovered yet: no
+``estimate`` count) and a stale one no stop (:meth:`Supervisor.stale` does nothing); the nodes never
+command either (a stale sample is never commanded; a sample without its estimate only if no newer one
+has come -- lockstep's first sample, which the arm waits for at rest -- with the torque integral held,
+as every sample without its estimate). An invalid estimate (an implausible wrench) is a fault while
+waiting too. From the first usable estimate on every trigger applies.
 
 A reaction is ``degrade``, ``stop`` or ``off`` (the trigger is ignored). ``degrade`` from
 ``degraded`` is a ``stop`` (a second fault while already on the fallback law). The first reason is
@@ -66,8 +89,14 @@ What each state sends (:class:`SupervisedArm`):
 * ``degraded``: the torque loops off -- the torque laws run without τ_est and without integration
   (``torque`` is then exactly its outer loop, eq 2.15 / 2.21, on the same gains; ``torque_tracking``
   its feed-forward F_a(τ_des) − D·θ̇), their integrator reset, and, so the switch makes no bump, the
-  integral term the loop had is added on a linear ramp to zero over ``transfer_time`` s. The other
-  laws (pd, pid, ...) are unchanged.
+  integral term the loop had is added on a linear ramp to zero over ``transfer_time`` s. What is
+  ramped is the integral's slow part, its low-pass of time constant ``transfer_filter`` (0.25 s) over
+  the running samples: a steady integral (friction, model error) is transferred whole and the
+  command is continuous; what a fault drove into it in the last periods before it was caught is
+  not carried on. Measured on the PUMA torque loop (fault campaign, canonical faults): ramping the
+  integral as it was carried the faulty loop's last torque (up to +80 N·m after a noise burst or a
+  stray publisher's window) for the 0.1 s ramp and overshot by 0.6-0.7 deg; its slow part, 0.14 deg
+  (dropping it at once, a bump, 0.20 deg). The other laws (pd, pid, ...) are unchanged.
 * ``stopped``: every joint held at its position when the stop began (θ_d frozen, θ̇_d = 0) on its
   fallback law (``torque`` -> its outer loop, ``torque_tracking`` -> pd on the joint's kp/kd, the
   others their own law, the integral of pid/pi carried over), the torque integral still on its
@@ -90,7 +119,13 @@ STOP_MODES = ("hold", "zero")
 OK, WARN, ERROR = 0, 1, 2  # diagnostic_msgs/DiagnosticStatus levels
 #: what the node knows about the torque estimate of the sample it answers
 EST_OK, EST_MISSING, EST_INVALID, EST_UNUSED = "ok", "missing", "invalid", "unused"
-TRIGGERS = ("estimate", "stale_sample", "saturation", "tracking", "joint_limit", "emergency_stop", "force")
+TRIGGERS = ("estimate", "stale_sample", "saturation", "tracking", "joint_limit", "actuator", "emergency_stop",
+            "force")
+#: the actuator driver's safety states (arm_sim's ``safety_state``, a hardware bridge's alike) in which the
+#: commands do not act: the safe effort (brakes) is applied whatever is commanded
+ACTUATORS_NOT_ACTING = ("refusing", "stopped")
+#: rad, the least bound of the degraded_tracking check (a loop that tracked to the encoder's resolution)
+DEGRADED_TRACKING_MIN = 1e-4
 
 
 @dataclass(frozen=True)
@@ -104,6 +139,7 @@ class SupervisorConfig:
     enabled: bool = True
     period: float = 0.008  # s, the control period
     estimate_periods: int = 2  # consecutive samples without a usable estimate -> estimate fault
+    invalid_periods: int = 1  # of them invalid (an implausible reading, never a transport hiccup) -> estimate fault
     max_sample_age: float = 0.1  # s; 0 = off
     saturation_time: float = 0.4  # s, the window of the limit-cycle detector
     saturation_fraction: float = 1.0 / 3.0  # of its samples at the effort limit -> saturation fault
@@ -114,24 +150,29 @@ class SupervisorConfig:
     on_stale_sample: str = "stop"
     on_tracking: str = "stop"
     on_joint_limit: str = "stop"
+    on_actuator: str = "stop"
     stop_mode: str = "hold"
     transfer_time: float = 0.1  # s, ramp of the torque integral (and of a zero stop) to zero
+    transfer_filter: float = 0.25  # s, time constant of the low-pass of the torque integral that is transferred
     zero_after: float = 0.5  # s, stop_mode zero: held this long before the effort ramps to zero
     rearm_window: float = 0.0  # s of plausible inputs that re-arm a degraded loop; 0 = ~/rearm only
+    degraded_tracking: float = 2.0  # degraded: a torque-loop joint's |θ_d − θ| above this x its largest while running
 
     def __post_init__(self):
-        for key in ("on_estimate", "on_saturation", "on_stale_sample", "on_tracking", "on_joint_limit"):
+        for key in ("on_estimate", "on_saturation", "on_stale_sample", "on_tracking", "on_joint_limit", "on_actuator"):
             if getattr(self, key) not in REACTIONS:
                 raise ValueError(f"supervisor.{key} = '{getattr(self, key)}' is not one of {list(REACTIONS)}")
         if self.stop_mode not in STOP_MODES:
             raise ValueError(f"supervisor.stop_mode = '{self.stop_mode}' is not one of {list(STOP_MODES)}")
         if not (math.isfinite(self.period) and self.period > 0):
             raise ValueError(f"supervisor period = {self.period} s must be > 0")
-        if int(self.estimate_periods) < 1:
-            raise ValueError(f"supervisor.estimate_periods = {self.estimate_periods} must be >= 1")
+        for key in ("estimate_periods", "invalid_periods"):
+            if int(getattr(self, key)) < 1:
+                raise ValueError(f"supervisor.{key} = {getattr(self, key)} must be >= 1")
         if not 0.0 < self.saturation_fraction <= 1.0:
             raise ValueError(f"supervisor.saturation_fraction = {self.saturation_fraction} must be in (0, 1]")
-        for key in ("max_sample_age", "saturation_time", "transfer_time", "zero_after", "rearm_window"):
+        for key in ("max_sample_age", "saturation_time", "transfer_time", "transfer_filter", "zero_after",
+                    "rearm_window", "degraded_tracking"):
             v = getattr(self, key)
             if math.isnan(v) or v < 0:
                 raise ValueError(f"supervisor.{key} = {v} s must be >= 0")
@@ -180,8 +221,11 @@ class Supervisor:
 
     def __init__(self, config: SupervisorConfig, names=(), lower=None, upper=None):
         self.config = config
+        #: per joint, whether the degraded_tracking check watches it (set by SupervisedArm: the torque-law joints,
+        #: the ones whose law the degraded state changes); None = none
         self.names = list(names)
         n = len(self.names)
+        self.watch: np.ndarray | None = None
         self.lower = np.full(n, -np.inf) if lower is None else np.asarray(lower, float)
         self.upper = np.full(n, np.inf) if upper is None else np.asarray(upper, float)
         self.reset()
@@ -191,11 +235,15 @@ class Supervisor:
         self.status = SupervisorStatus(since=t)
         self.changed = True  # the status changed since the node last published it
         self._bad = 0  # consecutive samples without a usable estimate
+        self._invalid = 0  # of them invalid
         self._bad_since: float | None = None
         self._sat: np.ndarray | None = None  # (window, joints) bool ring of the last samples' saturation
         self._sat_i = 0
         self._plausible_since: float | None = None
         self.detections: list[tuple[float, str, str]] = []  # (t, trigger, state entered), every transition
+        #: start-up (a new run, a re-arm): no usable estimate has come yet (module docstring, "Start-up")
+        self.waiting = True
+        self._emax: np.ndarray | None = None  # per joint, the largest |θ_d − θ| while running (degraded_tracking)
 
     # ------------------------------------------------------------ transitions
     @property
@@ -231,8 +279,30 @@ class Supervisor:
     def stale(self, t: float, age: float) -> None:
         """The ``stale_sample`` trigger: a sample of time ``t`` is ``age`` s old (> ``max_sample_age``)."""
         c = self.config
+        if self.waiting:  # start-up: the first samples wait for the estimator's discovery; never commanded
+            return
         self._fault(t, "stale_sample", c.on_stale_sample, f"sample answered {age:.3f} s old > "
                     f"max_sample_age {c.max_sample_age:g} s")
+
+    def actuators(self, t: float, state: str, reason: str = "") -> bool:
+        """The ``actuator`` trigger: the actuator driver reports ``state`` (its ``safety_state``: ``waiting``,
+        ``running``, ``refusing``, ``stopped``; ``reason`` its message). In ``refusing`` / ``stopped`` the
+        commands do not act (the brakes hold the arm), so an integrator of the loop would wind up on an error
+        the arm cannot close: the fault (reaction ``on_actuator``, default stop: every joint held where it is,
+        the torque loops off, the pid integrals no longer fed an error). Whether the status changed."""
+        if state not in ACTUATORS_NOT_ACTING:
+            return False
+        before = self.status
+        self._fault(t, "actuator", self.config.on_actuator, f"actuators not acting: driver {state}"
+                    + (f" ({reason})" if reason else ""))
+        return self.status is not before
+
+    @property
+    def published(self) -> tuple[str, str]:
+        """(state, reason) as the nodes publish them: ``waiting`` during start-up, else the status'."""
+        if self.waiting and self.status.state == RUNNING:
+            return "waiting", "waiting for the first usable torque estimate (start-up: no trigger yet)"
+        return self.status.state, self.status.reason
 
     def rearm(self, t: float) -> tuple[bool, str]:
         """Clear a latched fault: back to running (the caller restarts its laws). (success, what happened)."""
@@ -240,6 +310,7 @@ class Supervisor:
         if s.state == RUNNING:
             return False, "nothing to re-arm: state running"
         self.reset(t)
+        self.waiting = False  # a re-arm is no start-up: the triggers apply at once
         self.status = SupervisorStatus(RUNNING, OK, f"re-armed by ~/rearm (was {s.state}: {s.reason})", "", t, 0)
         return True, f"re-armed ({s.state}: {s.reason} cleared)"
 
@@ -248,17 +319,22 @@ class Supervisor:
         """The input checks of one sample (estimate, age, joint limits), before it is answered; the status
         to answer it with."""
         c, t = self.config, check.t
-        if self.state != RUNNING:
-            self._bad = 0  # the torque loops are off: the estimate is not used
+        if self.waiting and check.estimate in (EST_OK, EST_UNUSED):
+            self.waiting = False  # the first usable estimate: the triggers apply from here on
+            self.changed = True
+        if self.state != RUNNING or (self.waiting and check.estimate == EST_MISSING):
+            # the torque loops are off (the estimate is not used), or start-up: the estimator not there yet
+            self._bad = self._invalid = 0
         elif check.estimate in (EST_MISSING, EST_INVALID):
             if self._bad == 0:
                 self._bad_since = t
             self._bad += 1
-            if self._bad >= c.estimate_periods:
-                self._fault(t, "estimate", c.on_estimate, f"estimate {check.estimate} for {self._bad} periods "
-                            f"(since t = {self._bad_since:.3f} s)")
+            self._invalid += check.estimate == EST_INVALID
+            if self._bad >= c.estimate_periods or self._invalid >= c.invalid_periods:
+                self._fault(t, "estimate", c.on_estimate, f"estimate {check.estimate} for {self._bad} "
+                            f"period{'s' if self._bad > 1 else ''} (since t = {self._bad_since:.3f} s)")
         else:
-            self._bad = 0
+            self._bad = self._invalid = 0
         if c.max_sample_age > 0 and check.age > c.max_sample_age:
             self.stale(t, check.age)
         margin = np.broadcast_to(np.asarray(c.limit_margin, float), self.lower.shape)
@@ -309,16 +385,44 @@ class Supervisor:
             i = int(np.flatnonzero(bad)[0])
             self._fault(t, "tracking", c.on_tracking, f"{self._name(i)} tracking error {err[i]:.3g} rad > "
                         f"{lim[i]:g} rad")
+        self._degraded_tracking(t, err)
         if self.state == DEGRADED and c.rearm_window > 0:
             if np.any(sat):
                 self._plausible_since = None
             elif self._plausible_since is not None and t - self._plausible_since >= c.rearm_window - 1e-9:
                 was = self.status
                 self.reset(t)
+                self.waiting = False
                 self.status = SupervisorStatus(RUNNING, OK, f"re-armed after {c.rearm_window:g} s of plausible "
                                                f"inputs (was: {was.reason})", "", t, 0)
                 self.detections.append((t, "rearm_window", RUNNING))
         return self.status
+
+    def _degraded_tracking(self, t: float, err: np.ndarray) -> None:
+        """The ``tracking`` trigger's bound derived per controller: on the fallback law a watched joint whose
+        error passes ``degraded_tracking`` x the largest it had while running, up to ``saturation_time`` s
+        before (at least DEGRADED_TRACKING_MIN),
+        stops the loop: the fallback cannot hold the accuracy the loop had (module docstring)."""
+        c = self.config
+        window = max(1, int(round(c.saturation_time / c.period)))
+        if self._emax is None or self._emax.shape != err.shape:
+            self._emax = np.zeros_like(err)
+            self._recent: list[np.ndarray] = []
+        if self.state == RUNNING:
+            # the largest error of the samples older than saturation_time: a fault caught within that long of
+            # its onset has not raised the bound it is then held to
+            self._recent.append(np.where(np.isfinite(err), err, 0.0))
+            if len(self._recent) > window:
+                np.maximum(self._emax, self._recent.pop(0), out=self._emax)
+            return
+        if self.state != DEGRADED or c.degraded_tracking <= 0 or self.watch is None:
+            return
+        bound = np.maximum(c.degraded_tracking * self._emax, DEGRADED_TRACKING_MIN)
+        bad = np.asarray(self.watch, bool) & (err > bound)
+        if np.any(bad):
+            i = int(np.flatnonzero(bad)[0])
+            self._fault(t, "tracking", "stop", f"{self._name(i)} tracking error {err[i]:.3g} rad on the fallback "
+                        f"law > {c.degraded_tracking:g} x its largest while running ({self._emax[i]:.3g} rad)")
 
     def _name(self, i: int) -> str:
         return self.names[i] if i < len(self.names) else f"joint {i}"
@@ -355,8 +459,10 @@ class SupervisedArm:
     def __init__(self, controller: ArmController, supervisor: Supervisor):
         self.controller = controller
         self.supervisor = supervisor
+        supervisor.watch = np.array(controller.needs_estimate, dtype=bool)
         self._off: _Off | None = None
         self._last_state = supervisor.state
+        self._slow: np.ndarray | None = None  # the torque integrals' low-pass (transfer_filter), while running
 
     @property
     def needs_estimate(self) -> bool:
@@ -371,6 +477,7 @@ class SupervisedArm:
         self.controller.reset()
         self.supervisor.reset(t)
         self._off = None
+        self._slow = None
 
     def rearm(self, t: float) -> tuple[bool, str]:
         """:meth:`Supervisor.rearm`; on success the laws restart from a fresh state (integral zero)."""
@@ -378,7 +485,15 @@ class SupervisedArm:
         if ok:
             self.controller.reset()
             self._off = None
+            self._slow = None
         return ok, text
+
+    def _track(self, integral: np.ndarray) -> None:
+        tau = self.supervisor.config.transfer_filter
+        if tau <= 0 or self._slow is None or self._slow.shape != integral.shape:
+            self._slow = integral.copy()
+            return
+        self._slow += (1.0 - math.exp(-self.supervisor.config.period / tau)) * (integral - self._slow)
 
     def _ramp(self, t: float, start: float) -> float:
         T = self.supervisor.config.transfer_time
@@ -395,8 +510,10 @@ class SupervisedArm:
         status = sup.before(check)
         n = len(ctl.joints)
         torque = np.array(ctl.needs_estimate, dtype=bool)
-        if status.state != RUNNING and self._off is None:  # torque loops off: remember their integral
-            self._off = _Off(np.array([j.state.integral if torque[i] else 0.0 for i, j in enumerate(ctl.joints)]), t)
+        sup.watch = torque  # the laws may change on line
+        if status.state != RUNNING and self._off is None:  # torque loops off: what is transferred of the integral
+            now = np.array([j.state.integral if torque[i] else 0.0 for i, j in enumerate(ctl.joints)])
+            self._off = _Off(now if self._slow is None else self._slow.copy(), t)
             for i, j in enumerate(ctl.joints):
                 if torque[i]:
                     j.state.integral = 0.0
@@ -405,6 +522,7 @@ class SupervisedArm:
             usable = check.estimate in (EST_OK, EST_UNUSED)
             outs = ctl.update(q, v, qd, qd_dot, tau_est=tau_est if usable else None, tau_ff=tau_ff,
                               tau_ref=tau_ref, hold_integral=not usable)
+            self._track(np.array([o.integral if torque[i] else 0.0 for i, o in enumerate(outs)]))
         else:
             off = self._off
             ramp = self._ramp(t, off.t) * off.integral
