@@ -221,9 +221,8 @@ def test_a_frozen_reading_is_rejected_by_the_frozen_check_and_degrades_the_loop(
     """A stuck reading (every axis holds the sample before the onset) is plausible for the range, rate, model
     and torque checks; the frozen check rejects it once N samples in a row are identical (the onset sample
     is the second, so the N-th is N - 2 periods after the onset) and the encoders have moved since the run
-    began, and the supervisor degrades on the
-    estimate_periods-th invalid one (2 by default). Unsupervised (no plausibility) nothing flags it at the
-    edge."""
+    began, and the supervisor degrades on the first invalid estimate (``invalid_periods`` 1).
+    Unsupervised (no plausibility) nothing flags it at the edge."""
     from experiments import fault_campaign as fc
     from ft_estimator.plausibility import Plausibility
 
@@ -234,7 +233,7 @@ def test_a_frozen_reading_is_rejected_by_the_frozen_check_and_degrades_the_loop(
         tr, m, verdict = fc.run_scenario(rig, sc, 1.5)
         # N identical, then the first sample the encoders have changed on (Plausibility.check_frozen: a run
         # at exact rest is a noise-free sensor's too); each rig's arm moves a count within 10 periods
-        assert n - 2 <= m.detection_periods <= n - 2 + 10 and m.safe_periods == m.detection_periods + 1
+        assert n - 2 <= m.detection_periods <= n - 2 + 10 and m.safe_periods == m.detection_periods
         assert verdict["implausible_wrenches"] == int(round(0.6 / rig.period)) - m.detection_periods  # every one after
         assert m.final_state in ("degraded", "stopped") and not verdict["unsafe"]
         if name != "force-contact":

@@ -61,7 +61,7 @@ def test_node_relays_as_the_library_and_announces_its_faults(tmp_path, domain):
             pub.publish(m.wrench_stamped(w, "base_ft_sensor", m.time_from_ns(k * T)))
             want = sum(not s.dropped for s in expect[:k + 1])
             assert probe.spin_until(lambda: len(out) >= want, 10), (k, len(out), want, node.output())
-        probe.spin_until(lambda: len(faults) >= 7 and len(stray) >= 5, 5)
+        probe.spin_until(lambda: len(faults) >= 7 and len(stray) >= 5, 30)
         relayed = [s for s in expect if not s.dropped]
         assert [_stamp(o) for o in out] == [s.stamp for s in relayed]
         assert np.array_equal([m.wrench_array(o) for o in out], [s.wrench for s in relayed])

@@ -31,6 +31,7 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import WrenchStamped
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray
@@ -84,6 +85,7 @@ class FaultInjectorNode(Node):
         self.state = {f.name: "pending" for f in self.scenario.faults}
         self.relayed = self.dropped = self.stray_sent = 0
         self.stray_pub = None
+        self._retiring: list = []  # (publisher, deadline): stray publishers whose fault ended, until acked
         qos = loop_qos()
         self.pub = self.create_publisher(WrenchStamped, OUTPUT, qos)
         self.pub_faults = self.create_publisher(
@@ -95,6 +97,7 @@ class FaultInjectorNode(Node):
         if needs_length and length is None:
             self.create_subscription(Float64MultiArray, COMMANDS, self._on_command, qos)
         self.create_timer(1.0, self._publish_diagnostics)
+        self.create_timer(0.05, self._retire_stray)
         self._publish_faults(None)
         self.get_logger().info(f"fault_injector: {self.resolve_topic_name(INPUT)} -> "
                                f"{self.resolve_topic_name(OUTPUT)}; {self.scenario.describe()}")
@@ -145,8 +148,22 @@ class FaultInjectorNode(Node):
             self.stray_pub.publish(m.multiarray(command, label="stray"))
             self.stray_sent += 1
         if not stray_active and self.stray_pub is not None:
-            self.destroy_publisher(self.stray_pub)
+            # Gone with its fault, once its commands are delivered: a reader that matched it late (it
+            # drops a writer's samples until then) gets them by the reliable writer's repeat, which a
+            # publisher destroyed at once would never send.
+            self._retiring.append((self.stray_pub, time.monotonic() + self.params["stray_match_timeout"]))
             self.stray_pub = None
+            self._retire_stray()
+
+    def _retire_stray(self) -> None:
+        """Destroy the ended faults' stray publishers whose commands every reader acknowledged (or
+        after ``stray_match_timeout`` s)."""
+        now = time.monotonic()
+        for entry in list(self._retiring):
+            pub, deadline = entry
+            if pub.wait_for_all_acked(Duration(seconds=0)) or now >= deadline:
+                self.destroy_publisher(pub)
+                self._retiring.remove(entry)
 
     def _publish_faults(self, stamp: int | None) -> None:
         levels = {"active": DiagnosticStatus.WARN, "pending": DiagnosticStatus.OK, "ended": DiagnosticStatus.OK}
