@@ -1,7 +1,10 @@
 """Fixtures shared by every test package, and the order CI runs the tests in."""
+import os
+
 import pytest
 
 from basesense.ros_env import reserve_domain_id
+from support.shared_runs import SharedRuns
 
 
 @pytest.fixture
@@ -9,6 +12,17 @@ def domain():
     """A free ROS domain id, locked for the test (fixed ids collide with concurrent test runs)."""
     with reserve_domain_id() as reservation:
         yield reservation.domain_id
+
+
+@pytest.fixture(scope="session")
+def shared_runs(tmp_path_factory):
+    """Long deterministic runs made once per session and shared by every test (and xdist worker) that
+    asserts on them (support/shared_runs.py); in the controller's base temp directory, which holds each
+    worker's own."""
+    base = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        base = base.parent
+    return SharedRuns(base / "shared-runs")
 
 
 def pytest_collection_modifyitems(session, config, items):

@@ -20,6 +20,7 @@ import pytest
 from experiments import results
 from experiments.paths import config_root
 from experiments.twin_catalog import offline
+from support.shared_runs import Run
 
 ROOT = config_root()
 
@@ -31,7 +32,7 @@ CASES = [("puma-fine-triangle", None, {"pd", "pid", "torque"}),
 
 
 @pytest.mark.parametrize("name,controller,expected", CASES, ids=[c[0] for c in CASES])
-def test_dds_experiment_equals_its_offline_twin(tmp_path, name, controller, expected):
+def test_dds_experiment_equals_its_offline_twin(tmp_path, shared_runs, name, controller, expected):
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", BASESENSE_ROOT=str(ROOT))
     only = ["--controller", controller] if controller else []
     r = subprocess.run([sys.executable, "-m", "basesense.cli", "experiment", name, *only, "--out", str(tmp_path)],
@@ -40,9 +41,13 @@ def test_dds_experiment_equals_its_offline_twin(tmp_path, name, controller, expe
     (run,) = list(tmp_path.glob(f"{name}-*"))
     doc = results.load(run / "results.json")
     assert set(doc["controllers"]) == expected
+    # the twins are runs of tests/experiments/test_targets_offline.py too: made once per session
+    twins = shared_runs.run_all({ctrl: Run(offline, (name, ctrl)) for ctrl in doc["controllers"]})
     worst = 0.0
     for ctrl, entry in doc["controllers"].items():
-        twin = offline(name, ctrl)
+        twin = twins[ctrl]
+        if isinstance(twin, Exception):
+            raise twin
         assert entry["samples"] == twin["samples"], (ctrl, entry["samples"], twin["samples"])
         for metric in ("rms_error", "max_error"):
             dds = entry["metrics"][metric]["value"]

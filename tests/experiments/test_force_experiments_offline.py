@@ -5,7 +5,6 @@ functions ``python -m experiments.force_report`` uses. A target the honest run d
 is marked xfail(strict) with the measured number, so it is visible and a change that reaches it is
 noticed.
 """
-import concurrent.futures
 import math
 
 import numpy as np
@@ -15,6 +14,7 @@ from experiments import force_bench as fx
 from experiments import force_tuning
 from experiments.force_report import GAINS_FILE
 from force_control.cycle import THESIS_POLE
+from support.shared_runs import Run
 
 GAINS = force_tuning.load(GAINS_FILE)
 XFAIL_RESOLUTION = ("measured 1-2 N with the committed gains (thesis simulation: 0.1 N): with true stiction and "
@@ -57,9 +57,34 @@ def test_gains_rules_reproduce():
 
 
 # ---------------------------------------------------------------------------------- slow
+def _coupled() -> fx.ForceSetup:
+    """The base sensor's Mz channel 10 % low."""
+    coupling = np.eye(6)
+    coupling[5, 5] = 0.9
+    return fx.ForceSetup(extra=(("sensor.coupling", coupling.ravel().tolist()),))
+
+
+# every slow run of this file, the longest first: one pool of 2 processes (this machine has 2 cores) for all
+RUNS = {
+    **{("resolution", name): Run(fx.force_resolution, (name, GAINS[name]), {"signals": ("true",)})
+       for name in ("implicit_pd", "implicit_torque")},
+    **{("step", name): Run(fx.force_step, (name, GAINS[name])) for name in ("integral", "pole", "explicit")},
+    **{("coupled", name): Run(fx.force_step, (name, GAINS[name], _coupled())) for name in ("pole", "explicit")},
+}
+
+
 @pytest.fixture(scope="module")
-def steps():
-    return {name: fx.force_step(name, GAINS[name]) for name in ("integral", "pole", "explicit")}
+def runs(shared_runs):
+    out = shared_runs.run_all(RUNS)
+    for key, r in out.items():
+        if isinstance(r, Exception):
+            raise r
+    return out
+
+
+@pytest.fixture(scope="module")
+def steps(runs):
+    return {name: r for (kind, name), r in runs.items() if kind == "step"}
 
 
 @pytest.mark.slow
@@ -92,28 +117,18 @@ def test_explicit_force_control_steady_state_error_under_1_percent(steps):
 
 
 @pytest.mark.slow
-def test_explicit_control_is_immune_to_a_torque_estimate_error():
+def test_explicit_control_is_immune_to_a_torque_estimate_error(runs):
     """The base sensor's Mz channel 10 % low: torque control pushes ~11 % too hard, explicit control
     still regulates the contact force (its DC feedback is the six-axis contact estimate)."""
-    coupling = np.eye(6)
-    coupling[5, 5] = 0.9
-    setup = fx.ForceSetup(extra=(("sensor.coupling", coupling.ravel().tolist()),))
-    pole = fx.force_step("pole", GAINS["pole"], setup)
-    explicit = fx.force_step("explicit", GAINS["explicit"], setup)
+    pole, explicit = runs[("coupled", "pole")], runs[("coupled", "explicit")]
     assert pole["metrics"]["steady_state_error_pct"] > 5.0
     assert abs(explicit["metrics"]["steady_state_error_pct"]) < 1.0
 
 
-def _resolution(name: str) -> dict:
-    return fx.force_resolution(name, GAINS[name], signals=("true",))
-
-
 @pytest.fixture(scope="module")
-def resolutions():
-    """The two laws' staircases side by side (2 processes: this machine has 2 cores)."""
-    names = ("implicit_pd", "implicit_torque")
-    with concurrent.futures.ProcessPoolExecutor(max_workers=2) as pool:
-        return dict(zip(names, pool.map(_resolution, names)))
+def resolutions(runs):
+    """The two laws' staircases (side by side in the pool)."""
+    return {name: r for (kind, name), r in runs.items() if kind == "resolution"}
 
 
 @pytest.mark.slow

@@ -17,16 +17,17 @@ the gains file). The thesis' "P + base sensor" is kept as it is and reported wit
 
 Durations (s of sim time): every catalog duration, except the Titan circle (a third of the
 361 s circle, the tuning's own 120 s test motion: the full circle takes ~2.5 min per controller).
-The runs go through a pool of 2 processes (this machine has 2 cores).
+The runs go through a pool of 2 processes (this machine has 2 cores), made once per session and shared
+with the other tests that need one of them (support/shared_runs.py).
 """
 from __future__ import annotations
 
-import concurrent.futures
 import time
 
 import pytest
 
 from experiments.twin_catalog import offline
+from support.shared_runs import Run
 
 pytestmark = pytest.mark.slow
 
@@ -49,18 +50,12 @@ RUNS = {
 }
 
 
-def _run(args):
-    try:
-        return offline(*args)
-    except Exception as exc:  # reported by the test that needs it
-        return exc
-
-
 @pytest.fixture(scope="module")
-def measured():
+def measured(shared_runs):
+    """Every run of RUNS (or the exception it raised), shared with the other tests of the session that
+    need one of them (tests/basesense/test_experiment_twin.py: support/shared_runs.py)."""
     t0 = time.time()
-    with concurrent.futures.ProcessPoolExecutor(max_workers=2) as pool:
-        results = dict(zip(RUNS, pool.map(_run, RUNS.values())))
+    results = shared_runs.run_all({key: Run(offline, args) for key, args in RUNS.items()})
     print(f"\noffline runs: {time.time() - t0:.0f} s wall")
     for key, m in results.items():
         if isinstance(m, Exception):

@@ -7,11 +7,10 @@ gains of config/controllers/titan2_calibrated_table2_3.yaml (experiments.twin_ca
 run's numbers bit for bit, tests/basesense/test_experiment_twin.py)."""
 from __future__ import annotations
 
-import concurrent.futures
-
 import pytest
 
 from experiments.twin_catalog import offline
+from support.shared_runs import Run
 
 pytestmark = pytest.mark.slow
 
@@ -23,9 +22,11 @@ RUNS = [(n, c) for n in NAMES for c in TITAN]
 
 
 @pytest.fixture(scope="module")
-def measured():
-    with concurrent.futures.ProcessPoolExecutor(max_workers=2) as pool:
-        out = dict(zip(RUNS, pool.map(offline, *zip(*RUNS))))
+def measured(shared_runs):
+    out = shared_runs.run_all({key: Run(offline, key) for key in RUNS})
+    for key, m in out.items():
+        if isinstance(m, Exception):
+            raise m
     for key, m in out.items():
         print(key, {k: round(v, 5) for k, v in m.items()})
     return out
