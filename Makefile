@@ -9,9 +9,10 @@ setup:
 demo: setup
 	$(ENV) basesense experiment $${EXPERIMENT:-puma-fine-triangle} && basesense report -o runs/report.md
 
-# Two workers (this machine has 2 cores), whole files per worker so a module's shared run is made once.
+# Two workers (this machine has 2 cores), whole files per worker so a module's shared run is made once, in the
+# order tests/conftest.py gives them (the longest first; xdist would sort them by their number of tests).
 test: setup
-	$(ENV) python -m pytest -m "slow or not slow" -n 2 --dist loadfile --durations=25 tests
+	$(ENV) python -m pytest -m "slow or not slow" -n 2 --dist loadfile --no-loadscope-reorder --durations=25 tests
 
 test-fast: setup
 	$(ENV) python -m pytest tests

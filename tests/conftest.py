@@ -25,9 +25,23 @@ def shared_runs(tmp_path_factory):
     return SharedRuns(base / "shared-runs")
 
 
+# The files that take longest in ``make test`` (minutes each), the longest first; every other file holding slow
+# tests follows, then the fast ones. Only the order of the files changes, never a test.
+LONGEST = ("experiments/test_targets_offline.py", "experiments/test_force_experiments_offline.py")
+
+
 def pytest_collection_modifyitems(session, config, items):
-    """Files holding slow (end-to-end) tests first, each file's tests in their own order: with the
-    tests spread over two workers by file (``make test``: pytest-xdist ``--dist loadfile``), the long
-    files then start at once instead of leaving one worker alone with them at the end."""
+    """Files holding slow (end-to-end) tests first, the LONGEST of them before the others, each file's tests
+    in their own order. ``make test`` spreads whole files over two workers (pytest-xdist ``--dist loadfile``
+    with ``--no-loadscope-reorder``, which keeps this order instead of sorting the files by their number of
+    tests): the long files then start at once instead of leaving one worker alone with them at the end."""
+    root = config.rootpath / "tests"
     slow_files = {item.path for item in items if item.get_closest_marker("slow")}
-    items.sort(key=lambda item: item.path not in slow_files)  # stable: file order kept within each group
+
+    def rank(item) -> int:
+        rel = item.path.relative_to(root).as_posix() if item.path.is_relative_to(root) else ""
+        if rel in LONGEST:
+            return LONGEST.index(rel)
+        return len(LONGEST) + (item.path not in slow_files)
+
+    items.sort(key=rank)  # stable: file order kept within each group

@@ -21,6 +21,7 @@ import hashlib
 import inspect
 import os
 import pickle
+import sys
 import traceback
 from collections.abc import Callable, Hashable, Mapping
 from dataclasses import dataclass, field
@@ -39,10 +40,13 @@ class Run:
 
     def key(self) -> str:
         """The run's name in the cache: the function's qualified name and the repr of every argument, defaults
-        included (``offline(n, c)`` and ``offline(n, c, None)`` are one run)."""
+        included (``offline(n, c)`` and ``offline(n, c, None)`` are one run), floats and arrays to the last bit."""
+        import numpy as np
+
         bound = inspect.signature(self.fn).bind(*self.args, **self.kwargs)
         bound.apply_defaults()
-        text = repr((self.fn.__module__, self.fn.__qualname__, sorted(bound.arguments.items())))
+        with np.printoptions(threshold=sys.maxsize, floatmode="unique"):  # arrays in full, every bit
+            text = repr((self.fn.__module__, self.fn.__qualname__, sorted(bound.arguments.items())))
         return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
