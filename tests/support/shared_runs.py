@@ -165,6 +165,11 @@ class SharedRuns:
                     if found is not None:
                         waiting.remove(name)
                         out[name] = found
+        except BaseException:  # a Ctrl-C or an error: no run is left computing in an orphaned process
+            if pool is not None:
+                for proc in list(getattr(pool, "_processes", {}).values()):
+                    proc.terminate()
+            raise
         finally:
             for _, fd in flying.values():
                 self._unlock(fd)
