@@ -108,3 +108,15 @@ def select(msg: JointState, field: str, names: list[str]) -> np.ndarray:
     if len(values) != len(msg.name):
         raise ValueError(f"joint_states.{field} has {len(values)} values for {len(msg.name)} names")
     return np.asarray(values, dtype=float)[indices]
+
+
+def actuator_state(msg, now: float) -> tuple[str, float, str]:
+    """(state, since s, reason) of an actuator's ``safety_state`` (diagnostic_msgs/DiagnosticStatus with
+    values ``state`` and ``since``, as arm_sim and a hardware bridge publish it); ``since`` is ``now``
+    when the message gives none readable."""
+    values = {kv.key: kv.value for kv in msg.values}
+    try:
+        since = float(values.get("since", ""))
+    except ValueError:
+        since = now
+    return values.get("state", ""), since, msg.message

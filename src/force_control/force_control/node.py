@@ -240,13 +240,8 @@ class ForceControllerNode(Node):
         self._release()
 
     def _on_driver_state(self, msg: DiagnosticStatus) -> None:
-        values = {kv.key: kv.value for kv in msg.values}
-        self.driver_state = values.get("state", "")
-        try:
-            since = float(values.get("since", ""))
-        except ValueError:
-            since = self._now()
-        if self.guard.actuators(since, self.driver_state, msg.message):
+        self.driver_state, since, reason = m.actuator_state(msg, self._now())
+        if self.guard.actuators(since, self.driver_state, reason):
             self._safety_changed()
             self._release()
 

@@ -283,13 +283,8 @@ class JointControllerNode(Node):
         self._answer_all(self.lockstep.require(self._needs()))
 
     def _on_driver_state(self, msg: DiagnosticStatus) -> None:
-        values = {kv.key: kv.value for kv in msg.values}
-        self.driver_state = values.get("state", "")
-        try:
-            since = float(values.get("since", ""))
-        except ValueError:
-            since = self._now()
-        if self.arm.supervisor.actuators(since, self.driver_state, msg.message):
+        self.driver_state, since, reason = m.actuator_state(msg, self._now())
+        if self.arm.supervisor.actuators(since, self.driver_state, reason):
             self._safety_changed()
             self._release()
 
